@@ -448,6 +448,11 @@ def _run(model: CompiledModel) -> Results:
         ab[:n] = sdata.GetODE2Coordinates_tt()
         rec.record(t, qb, vb, ab)
 
+    energy = None
+    if sc.outputs.energy:  # opt-in energy balance, after every committing hook
+        from .energy import EnergyAccount
+        energy = EnergyAccount(model)
+        hooks.post_step.append(energy.post_step)
     hooks.post_step.append(record)
     hooks.install(mbs)
     t0 = _time.perf_counter()
@@ -466,6 +471,8 @@ def _run(model: CompiledModel) -> Results:
             "tyre_slide_events": int(cs.slide_events) if cs else 0,
             "hinges": hinge_meta,
             "unseated_bearings": [b.name for b, u in zip(model._sub.bearings, model._monitor.unseated) if u]}
+    if energy is not None:
+        energy.add_channels(t_arr, ch, units, meta, sc.dt)
     t_end = float(t_arr[-1]) if len(t_arr) else 0.0
     finished = ok is not False and err is None and t_end >= sc.duration - 0.5 * sc.dt and state["nonfinite"] is None
     res = Results(time=t_arr, channels=ch, units=units, meta=meta, complete=finished)

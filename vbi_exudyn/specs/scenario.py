@@ -54,16 +54,27 @@ class OutputSpec:
         every midspan.
     every : int
         Record every n-th step.
+    energy : bool
+        Add the cumulative energy balance channels ``energy/<term>`` [J] and
+        ``Results.meta["energy"]`` (see :mod:`vbi_exudyn.engine.energy` for the
+        terms: ``input`` = ``input_ground`` + ``input_loads`` + ``input_travel`` =
+        ``kinetic`` + ``gravity`` + ``strain_deck`` + ``strain_piers`` + ``hinges`` +
+        ``bearings`` + ``friction`` + ``tyres`` + ``suspensions`` + ``damping`` +
+        ``balance_error``, all zero at t = 0 after the static gravity stage).
+        Off by default: the per-step accounting costs Python time.
     """
 
     deck_points: Optional[Tuple[float, ...]] = None
     every: int = 1
+    energy: bool = False
 
     def __post_init__(self):
         if self.deck_points is not None:
             object.__setattr__(self, "deck_points", tuple(float(x) for x in self.deck_points))
         if int(self.every) < 1:
             raise SpecError("outputs.every", self.every, "must be an integer >= 1")
+        if not isinstance(self.energy, bool):
+            raise SpecError("outputs.energy", self.energy, "must be True or False")
 
 
 @dataclass(frozen=True)

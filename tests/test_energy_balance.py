@@ -1,0 +1,234 @@
+"""Energy balance of the whole seismic vehicle-bridge model (``OutputSpec(energy=True)``).
+
+System checks: input = kinetic + gravity + strain + hinges + bearings + friction + tyres +
+suspensions + damping within 2 % of the peak input energy over a whole strong 4 s record, for
+the reference viaduct alone (yielding hinges, a friction bearing) and with parked and moving
+vehicles under horizontal + vertical motion (tyres lift off and slide).
+Term checks against independent references: kinetic energy of a rigid translation
+(1/2 m_total V^2), Cable2D strain energy of a cantilever under a tip load (P^2 L^3 / 3 EI / 2
+and Clapeyron 1/2 P delta), the Cable2D damping power against Exudyn's own damping matrix
+(q_t^T D q_t), and the hinge work against the numpy hysteresis reference integral of M dtheta.
+"""
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import vbi_exudyn as vx
+from vbi_exudyn.hysteresis import Bilinear, Elastic, response
+from vbi_exudyn.records import default_record
+from vbi_exudyn.vbi_study import cases as C
+
+TERMS = ("kinetic", "gravity", "strain_deck", "strain_piers", "hinges", "bearings", "friction", "tyres",
+         "suspensions", "damping")
+
+
+def _with_friction_bearing(sc):
+    """The reference viaduct with the movable bearing on pier P2 replaced by a friction bearing."""
+    sup = list(sc.deck.supports)
+    sup[2] = vx.friction_bearing(mu=0.05, k_stick=5.0e8, name="P2", pier=sup[2].pier, seat_length=0.6)
+    return sc.replace(deck=dataclasses.replace(sc.deck, supports=tuple(sup)),
+                      outputs=vx.OutputSpec(deck_points=sc.outputs.deck_points, energy=True))
+
+
+def _records(duration, vertical_scale=None):
+    """Strong 4 s window of the built-in JRA L2 record (x2), and its baseline-corrected vertical."""
+    h = C.record_suite("quick")[0][1].scaled(2.0)
+    v = None
+    if vertical_scale:
+        v = default_record("vertical").trimmed(3.0, 3.0 + duration + 0.1).baseline_corrected().scaled(vertical_scale)
+    return h, v
+
+
+def _check_balance(r, tol=0.02):
+    e = r.meta["energy"]
+    tot = r["energy/input"]
+    parts = sum(r[f"energy/{k}"] for k in TERMS)
+    np.testing.assert_allclose(r["energy/balance_error"], tot - parts, atol=1e-6 * np.max(np.abs(tot)))
+    rel = e["max_abs_balance_error"] / e["max_input"]
+    assert rel < tol, f"energy balance error {rel:.3g} of the peak input"
+    return rel
+
+
+@pytest.fixture(scope="module")
+def viaduct_alone():
+    h, _ = _records(4.0)
+    cfg = C.CaseConfig(elements_per_span=4, duration=4.0, dt=2e-3)
+    runs = {}
+    for dt in (4e-3, 2e-3):
+        sc = _with_friction_bearing(C.build_case("bridge_alone", record=h, cfg=dataclasses.replace(cfg, dt=dt)))
+        runs[dt] = vx.simulate(sc)
+    return runs
+
+
+def test_viaduct_alone_energy_balance_with_yielding_hinges_and_friction(viaduct_alone):
+    """Reference viaduct alone, JRA L2 x2, 4 s, dt = 2 ms: measured max |error| = 1.7e-5 of the
+    peak input (5.96 MJ); it falls with dt as dt^2 (6.5e-5 at 4 ms), so it is the trapezoidal
+    quadrature, not generalized-alpha (rho_inf = 0.9 and 0.6 give the same error within 15 %)."""
+    r = viaduct_alone[2e-3]
+    rel = _check_balance(r)
+    e = r.meta["energy"]
+    assert r.meta["hinges"]["P1"]["ductility"] > 1.5  # the hinge yields
+    assert e["hinges"] > 0.1 * e["input"] and e["friction"] > 0.05 * e["input"]
+    # the friction bearing slid: its work is far beyond the elastic stick energy 1/2 (mu N)^2 / k
+    N = float(np.mean(r["bearing/P2/normal_force"]))
+    assert e["friction"] > 100 * 0.5 * (0.05 * N) ** 2 / 5.0e8
+    assert e["damping"] > 0 and e["strain_piers"] > 0
+    rel4 = _check_balance(viaduct_alone[4e-3])
+    assert rel < 0.5 * rel4, (rel, rel4)
+
+
+def test_hinge_work_equals_numpy_reference(viaduct_alone):
+    """energy/hinges = trapezoidal integral of M dtheta of the numpy Bilinear reference driven by
+    the recorded hinge rotation (measured agreement 1e-12 relative)."""
+    r = viaduct_alone[2e-3]
+    from vbi_exudyn.vbi_study import load_model
+
+    rv = load_model("reference_viaduct")
+    law = rv.pier("P1").hinge
+    W = 0.0
+    for p in ("P1", "P2"):
+        th = r[f"pier/{p}/hinge/rotation"]
+        M = response(law, np.concatenate([[0.0], th]))[1:]  # virgin state before the static stage
+        W += float(np.sum(0.5 * (M[1:] + M[:-1]) * np.diff(th)))
+    assert isinstance(law, Bilinear)
+    assert r["energy/hinges"][-1] == pytest.approx(W, rel=1e-9)
+
+
+@pytest.mark.parametrize("case", ["parked", "moving"])
+def test_viaduct_with_vehicles_energy_balance(case):
+    """Parked / moving traffic (2 vehicles per lane), JRA L2 x2 horizontal + vertical (x1.5,
+    baseline-corrected), 4 s at dt = 1 ms. Tyres lift off (parked: 631, moving: 770 airborne
+    wheel samples) and slide (15221 / 17718 sliding events); measured max |error| 4.1e-5 /
+    1.3e-5 of the peak input (11.4 / 11.8 MJ, mostly raising the bridge against gravity) and
+    6.8e-5 / 2.6e-5 of the energy dissipated in hinges, friction, damping and tyres."""
+    h, v = _records(4.0, vertical_scale=1.5)
+    cfg = C.CaseConfig(elements_per_span=4, duration=4.0, dt=1e-3, max_per_lane=2)
+    sc = _with_friction_bearing(C.build_case(case, record=h, cfg=cfg))
+    sc = sc.replace(excitation=vx.Excitation.uniform(longitudinal=sc.excitation.groups["default"].longitudinal,
+                                                     vertical=v))
+    r = vx.simulate(sc)
+    _check_balance(r)
+    e = r.meta["energy"]
+    dissipated = e["hinges"] + e["friction"] + e["damping"] + e["tyres"]
+    assert e["max_abs_balance_error"] < 0.002 * dissipated, e
+    lifted = sum(int(r[k].sum()) for k in r.channels if k.endswith("/lift_off"))
+    assert lifted > 0 and r.meta["tyre_slide_events"] > 0, (lifted, r.meta["tyre_slide_events"])
+    assert e["tyres"] > 0 and e["suspensions"] != 0
+    if case == "moving":
+        assert e["input_travel"] != 0
+    else:
+        assert e["input_travel"] == 0
+
+
+def test_kinetic_energy_of_a_rigid_translation():
+    """Deck (pinned / rollers), point masses and a rigid pier (offset centre of mass) with a very
+    stiff hinge, ground ramped smoothly to V = 0.5 m/s: kinetic = input = 1/2 m_total V^2
+    (measured 5.1e-5: the integrator's velocity of the prescribed ground displacement is V to
+    O(dt^2)). Gravity is on (it does no work in a horizontal translation) because the rigid pier
+    without any static load failed at the first step (t = 0.6 ms) in Exudyn."""
+    V, T = 0.5, 2.0
+
+    def ux(t):
+        t = np.asarray(t, dtype=float)
+        ramp = V * (t**2 / (2 * T) + (np.cos(2 * np.pi * t / T) - 1) * T / (4 * np.pi**2))
+        return np.where(t < T, ramp, V * T / 2 + V * (t - T))
+
+    pier = vx.PierSpec(height=8.0, EI=1e10, EA=1e11, mass_per_length=5000.0, cap_mass=2.0e4,
+                       hinge=Elastic(k=1e11), kind="rigid", name="P")
+    deck = vx.DeckSpec(spans=(20.0, 20.0), EI=1e10, EA=1e11, mass_per_length=8000.0, elements_per_span=4,
+                       supports=(vx.roller(name="A1"), vx.pinned(name="P1", pier=pier), vx.roller(name="A2")))
+    pms = (vx.PointMass(name="m1", x=10.0, mass=3000.0), vx.PointMass(name="m2", x=25.0, mass=5000.0))
+    sc = vx.Scenario(deck=deck, point_masses=pms, duration=2.5, dt=2e-3,
+                     ground_displacement=(ux, None), outputs=vx.OutputSpec(energy=True))
+    r = vx.simulate(sc)
+    m_tot = 8000.0 * 40.0 + 3000.0 + 5000.0 + pier.mass + 1.0  # + the 1 kg ground node
+    expected = 0.5 * m_tot * V**2
+    assert r["energy/kinetic"][-1] == pytest.approx(expected, rel=2e-4)
+    assert r["energy/input"][-1] == pytest.approx(expected, rel=2e-4)
+    assert abs(r["energy/gravity"][-1]) < 1e-6 * expected
+
+
+def _cantilever(P, L=5.0, EI=2.0e6, EA=1.0e9, ne=4, damping=0.0):
+    from vbi_exudyn.engine._exu import eii, exu, new_system
+
+    sc, mbs = new_system()
+    ground = mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+    nodes = [mbs.AddNode(eii.NodePoint2DSlope1(referenceCoordinates=[L * i / ne, 0.0, 1.0, 0.0])) for i in range(ne + 1)]
+    els = [mbs.AddObject(eii.ObjectANCFCable2D(nodeNumbers=[nodes[i], nodes[i + 1]], length=L / ne, massPerLength=10.0,
+                                               bendingStiffness=EI, axialStiffness=EA, bendingDamping=damping * EI,
+                                               axialDamping=damping * EA)) for i in range(ne)]
+    mg = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    for c in (0, 1, 3):  # clamp: position and the slope's y component
+        mbs.AddObject(eii.ObjectConnectorCoordinate(markerNumbers=[mg, mbs.AddMarker(eii.MarkerNodeCoordinate(
+            nodeNumber=nodes[0], coordinate=c))]))
+    tip = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=nodes[-1]))
+    mbs.AddLoad(eii.LoadForceVector(markerNumber=tip, loadVector=[0.0, -P, 0.0]))
+    mbs.Assemble()
+    s = exu.SimulationSettings()
+    s.staticSolver.verboseMode = 0
+    s.solution.file.write = False
+    exu.SolveStatic(mbs, s)
+    return sc, mbs, els, nodes
+
+
+def test_cable2d_strain_energy_of_a_cantilever_under_a_tip_load():
+    """Exudyn's static cantilever (4 Cable2D elements, tip deflection L/2400): numpy strain energy
+    = P^2 L^3 / (6 EI) and = 1/2 P delta_tip (measured 2.7e-7 and 9e-8 relative; both grow as P^2,
+    i.e. they are the geometric nonlinearity of the element, the cubic Hermite being exact)."""
+    from vbi_exudyn.engine.energy import Cable2DSet
+
+    P, L, EI = 1.0e2, 5.0, 2.0e6
+    sc, mbs, els, nodes = _cantilever(P, L, EI)
+    n = mbs.systemData.ODE2Size()
+    q = np.append(mbs.systemData.GetODE2Coordinates(), 0.0)
+    U, _ = Cable2DSet(mbs, els, n).evaluate(q, np.zeros(n + 1))
+    delta = -mbs.GetNodeOutput(nodes[-1], vx.engine._exu.exu.OutputVariableType.Displacement)[1]
+    assert U == pytest.approx(P**2 * L**3 / (6 * EI), rel=1e-6)
+    assert U == pytest.approx(0.5 * P * delta, rel=5e-7)
+
+
+def test_cable2d_damping_power_equals_exudyn_damping_matrix():
+    """Damping power of the numpy Cable2D formula = q_t^T D q_t with Exudyn's own velocity
+    Jacobian D (ComputeLinearizedSystem) in the deflected state, for random velocities
+    (measured 1e-9 relative)."""
+    from vbi_exudyn.engine.energy import Cable2DSet
+
+    sc, mbs, els, nodes = _cantilever(5.0e4, damping=0.01)
+    n = mbs.systemData.ODE2Size()
+    q = np.append(mbs.systemData.GetODE2Coordinates(), 0.0)
+    mbs.systemData.SetODE2Coordinates(q[:n].tolist(), configuration=vx.engine._exu.exu.ConfigurationType.Initial)
+    _, _, D = mbs.ComputeLinearizedSystem()
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        v = np.append(rng.normal(size=n), 0.0)
+        v[:4] = 0.0  # the clamped node
+        _, Pd = Cable2DSet(mbs, els, n).evaluate(q, v)
+        assert Pd == pytest.approx(float(v[:n] @ D @ v[:n]), rel=1e-6)
+
+
+def test_moving_force_work_closes_the_balance():
+    """Frýba moving force (no gravity, undamped deck): the load's work = kinetic + strain
+    (measured 2.5e-7 of the peak input)."""
+    from vbi_exudyn.vbi_study import load_model  # noqa: F401  (models/ on the path)
+    import importlib.util
+    from vbi_exudyn.vbi_study import MODELS_DIR
+
+    spec = importlib.util.spec_from_file_location("fryba", MODELS_DIR / "benchmarks" / "fryba.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    sc = mod.build(**mod.PARAMETERS).replace(outputs=vx.OutputSpec(energy=True))
+    r = vx.simulate(sc)
+    _check_balance(r, tol=1e-4)
+    assert r.meta["energy"]["input_loads"] > 0 and r.meta["energy"]["input_ground"] == 0
+
+
+def test_energy_output_is_opt_in_and_validated():
+    assert vx.OutputSpec().energy is False
+    with pytest.raises(vx.SpecError, match="outputs.energy"):
+        vx.OutputSpec(energy="yes")
+    deck = vx.DeckSpec(spans=(10.0,), EI=1e9, EA=1e10, mass_per_length=1000.0, elements_per_span=2)
+    r = vx.simulate(vx.Scenario(deck=deck, duration=0.01, dt=1e-3))
+    assert not any(k.startswith("energy/") for k in r.channels) and "energy" not in r.meta
+    assert math.isfinite(r.meta["wall_time_s"])

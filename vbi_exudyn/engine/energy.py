@@ -85,25 +85,27 @@ class Cable2DSet:
         d13 = [_hermite_derivatives(s3, l) for l in L]
         self.d1_3 = np.stack([d[0] for d in d13]) if ne else np.zeros((0, 3, 4))
         self.d2_3 = np.stack([d[1] for d in d13]) if ne else np.zeros((0, 3, 4))
+        self.A = np.concatenate([self.d1_5, self.d1_3, self.d2_3], axis=1)  # (ne, 11, 4)
         self.w5 = 0.5 * _W5[None, :] * L[:, None]
         self.w3 = 0.5 * _W3[None, :] * L[:, None]
 
     def _fields(self, qe, ve):
-        """r', r'' and their rates at the Gauss points."""
-        X, Y = qe[:, 0::2], qe[:, 1::2]  # (ne, 4): position and slope components of both nodes
-        VX, VY = ve[:, 0::2], ve[:, 1::2]
-        rx5, ry5 = np.einsum("epk,ek->ep", self.d1_5, X), np.einsum("epk,ek->ep", self.d1_5, Y)
-        vx5, vy5 = np.einsum("epk,ek->ep", self.d1_5, VX), np.einsum("epk,ek->ep", self.d1_5, VY)
-        rx3, ry3 = np.einsum("epk,ek->ep", self.d1_3, X), np.einsum("epk,ek->ep", self.d1_3, Y)
-        sx3, sy3 = np.einsum("epk,ek->ep", self.d2_3, X), np.einsum("epk,ek->ep", self.d2_3, Y)
-        wx3, wy3 = np.einsum("epk,ek->ep", self.d1_3, VX), np.einsum("epk,ek->ep", self.d1_3, VY)
-        tx3, ty3 = np.einsum("epk,ek->ep", self.d2_3, VX), np.einsum("epk,ek->ep", self.d2_3, VY)
-        return (rx5, ry5, vx5, vy5), (rx3, ry3, sx3, sy3, wx3, wy3, tx3, ty3)
+        """r' (5 + 3 points), r'' (3 points) and their rates, one batched product per call."""
+        Z = np.stack([qe[:, 0::2], qe[:, 1::2], ve[:, 0::2], ve[:, 1::2]], axis=2)  # (ne, 4 shape fns, x/y/vx/vy)
+        R = np.matmul(self.A, Z)  # (ne, 11, 4)
+        d5, d3, s3 = R[:, :5], R[:, 5:8], R[:, 8:]
+        return (d5[..., 0], d5[..., 1], d5[..., 2], d5[..., 3]), \
+            (d3[..., 0], d3[..., 1], s3[..., 0], s3[..., 1], d3[..., 2], d3[..., 3], s3[..., 2], s3[..., 3])
 
     def evaluate(self, q_ext, v_ext):
         """(strain energy [J], damping power [W]) of all elements."""
+        U, P = self.per_element(q_ext, v_ext)
+        return float(U.sum()), float(P.sum())
+
+    def per_element(self, q_ext, v_ext):
+        """Strain energy [J] and damping power [W] of every element, arrays (ne,)."""
         if not self.n:
-            return 0.0, 0.0
+            return np.zeros(0), np.zeros(0)
         qe = self.ref + q_ext[self.idx]
         ve = v_ext[self.idx]
         (rx5, ry5, vx5, vy5), (rx3, ry3, sx3, sy3, wx3, wy3, tx3, ty3) = self._fields(qe, ve)
@@ -116,9 +118,9 @@ class Cable2DSet:
         c_t = wx3 * sy3 - wy3 * sx3 + rx3 * ty3 - ry3 * tx3
         g_t = 2.0 * (rx3 * wx3 + ry3 * wy3)
         K_t = (c_t * g - c * g_t) / g**2
-        U = 0.5 * (np.sum(self.w5 * eps**2, axis=1) @ self.EA + np.sum(self.w3 * K**2, axis=1) @ self.EI)
-        P = np.sum(self.w5 * eps_t**2, axis=1) @ self.dA + np.sum(self.w3 * K_t**2, axis=1) @ self.dK
-        return float(U), float(P)
+        U = 0.5 * (np.sum(self.w5 * eps**2, axis=1) * self.EA + np.sum(self.w3 * K**2, axis=1) * self.EI)
+        P = np.sum(self.w5 * eps_t**2, axis=1) * self.dA + np.sum(self.w3 * K_t**2, axis=1) * self.dK
+        return U, P
 
 
 def system_mass_matrix(mbs):
@@ -234,8 +236,8 @@ class EnergyAccount:
         self.gravity = _Gravity(mbs, n, excl)
         # ANCF elements: deck and piers
         pier_els = [e for p in sub.piers if p.spec.kind == "flexible" for e in p.elements]
-        self.deck_set = Cable2DSet(mbs, self.deck.elements, n)
-        self.pier_set = Cable2DSet(mbs, pier_els, n)
+        self.cables = Cable2DSet(mbs, list(self.deck.elements) + pier_els, n)  # one batched evaluation
+        self.n_deck_el = len(self.deck.elements)
         # ground drivers: dynamic multiplier lambda, force on the ground coordinate -lambda
         gq, gae = [], []
         for g in sub.grounds.values():
@@ -269,6 +271,8 @@ class EnergyAccount:
         self.rows = []
         self.prev = None
         self.E = dict.fromkeys(CHANNELS, 0.0)
+        self.tyre_sliding = 0.0  # parts of ``tyres`` reported in meta
+        self.tyre_damping = 0.0
 
     # ------------------------------------------------------------------ per-sample quantities
     def _kinetic(self, q, v) -> float:
@@ -312,27 +316,29 @@ class EnergyAccount:
         return d, self.s_k * d + self.s_c * dd
 
     def _tyres(self, q, v):
-        """Connector force f (x, y), stored energy, damper power, anchor A (x, y) for every tyre."""
+        """Connector force f (x, y), stored energy and damper power of every tyre (the ContactSet's
+        force laws, written out once here with the full stretch rates: material plus convective)."""
         cs = self.cs
         on = cs.in_contact
-        fn, comp = cs.forces(q, v)
-        fx = cs.longitudinal_force(q, v)
-        fy = -fn
-        # longitudinal stretch and the full stretch rates (material plus convective parts)
         th = q[cs.th_idx]
-        xv = cs.vx_ref + q[cs.vx_idx] + cs.lever * (np.cos(th) - 1.0)
-        vxv = v[cs.vx_idx] - cs.lever * np.sin(th) * v[cs.th_idx]
+        wth = v[cs.th_idx]
+        c, s = np.cos(th), np.sin(th)
         road = cs.location < 0
-        xd = np.where(road, q[cs.idx_x[:, 0]], cs.x + np.einsum("ij,ij->i", cs.S, q[cs.idx_x]))
-        offset_x = np.where(road, cs.x, 0.0) + cs.gap_offset + cs.slip
-        dx = xv - xd - offset_x
-        vxd = np.einsum("ij,ij->i", cs.S, v[cs.idx_x])
-        rate_x = vxv - vxd - cs.vx
-        yd = np.einsum("ij,ij->i", cs.S, q[cs.idx_y])
-        vyd = np.einsum("ij,ij->i", cs.S, v[cs.idx_y])
-        w_slope = np.einsum("ij,ij->i", cs.dS, q[cs.idx_y])
-        vyv = v[cs.vy_idx] + cs.lever * np.cos(th) * v[cs.th_idx]
-        rate_y = vyv - vyd - cs.vx * (w_slope + cs.r_slope)
+        S = cs.S
+        # vertical: compression, relative material velocity and the convective slope term
+        yd = (S * q[cs.idx_y]).sum(1)
+        vyd = (S * v[cs.idx_y]).sum(1)
+        comp = cs.h + cs.r - (cs.vy_ref + q[cs.vy_idx] + cs.lever * s - yd)
+        vrel_y = v[cs.vy_idx] + cs.lever * c * wth - vyd
+        fy = -(cs.ky * comp - cs.cy * vrel_y - cs.extra[:, 1])
+        rate_y = vrel_y - cs.vx * ((cs.dS * q[cs.idx_y]).sum(1) + cs.r_slope)
+        # longitudinal: stretch against the anchor on the road or the deck
+        xv = cs.vx_ref + q[cs.vx_idx] + cs.lever * (c - 1.0)
+        xd = np.where(road, q[cs.idx_x[:, 0]], cs.x + (S * q[cs.idx_x]).sum(1))
+        dx = xv - xd - (np.where(road, cs.x, 0.0) + cs.gap_offset + cs.slip)
+        vrel_x = v[cs.vx_idx] - cs.lever * s * wth - (S * v[cs.idx_x]).sum(1)
+        fx = cs.kx * dx + cs.cx * vrel_x + cs.extra[:, 0]
+        rate_x = vrel_x - cs.vx
         stored = np.where(on, 0.5 * cs.ky * comp**2 + 0.5 * cs.kx * dx**2, 0.0)
         power = np.where(on, cs.cy * rate_y**2 + cs.cx * rate_x**2, 0.0)
         f = np.where(on[:, None], np.stack([fx, fy], axis=1), 0.0)
@@ -373,8 +379,10 @@ class EnergyAccount:
         cur = {"t": float(t), "q": q, "v": v}
         cur["T"] = self._kinetic(q, v)
         cur["V"] = self.gravity.potential(q)
-        cur["Ud"], cur["Pd"] = self.deck_set.evaluate(q, v)
-        cur["Up"], cur["Pp"] = self.pier_set.evaluate(q, v)
+        U, P = self.cables.per_element(q, v)
+        nd = self.n_deck_el
+        cur["Ud"], cur["Up"] = float(U[:nd].sum()), float(U[nd:].sum())
+        cur["Pd"], cur["Pp"] = float(P[:nd].sum()), float(P[nd:].sum())
         cur["lam"] = ae[self.g_ae] if len(self.g_ae) else np.zeros(0)
         cur["ub"], cur["fb"], cur["uf"], cur["ff"] = self._bearings(q, v)
         cur["th"], cur["M"] = self._hinge_state()
@@ -388,10 +396,9 @@ class EnergyAccount:
         p = self.prev
         E = self.E
         if p is None:
+            # at the t = 0 PostStep the multipliers already carry the dynamic sign (the static
+            # solver's, stored as initial values, have the opposite one): no flip (measured)
             self.first = cur
-            if len(self.g_ae) and t == 0.0:
-                # the t = 0 multipliers are the static solver's, which have the opposite sign
-                cur["lam"] = -cur["lam"]
         else:
             f0 = self.first
             dt = cur["t"] - p["t"]
@@ -411,9 +418,9 @@ class EnergyAccount:
                 qm = 0.5 * (q + p["q"])
                 dA = self._anchor(qm, cur["snap"]) - self._anchor(qm, p["snap"])
                 E["input_travel"] -= 0.5 * float(np.sum((cur["ft"] + p["ft"]) * dA))
-                slide = float(cur["ft"][:, 0] @ (cur["slip"] - p["slip"]))
-                self._tyre_diss = getattr(self, "_tyre_diss", 0.0) + 0.5 * (cur["Pt"] + p["Pt"]) * dt + slide
-                E["tyres"] = cur["Et"] - f0["Et"] + self._tyre_diss
+                self.tyre_sliding += float(cur["ft"][:, 0] @ (cur["slip"] - p["slip"]))
+                self.tyre_damping += 0.5 * (cur["Pt"] + p["Pt"]) * dt
+                E["tyres"] = cur["Et"] - f0["Et"] + self.tyre_damping + self.tyre_sliding
             if self.forces is not None:
                 w = 0.5 * (np.sum(cur["lS"] * dq[cur["lidx"]]) + np.sum(p["lS"] * dq[p["lidx"]]))
                 E["input_loads"] += float(w)
@@ -440,4 +447,6 @@ class EnergyAccount:
         final["max_abs_balance_error"] = err
         final["max_input"] = peak
         final["max_error_over_max_input"] = err / peak if peak > 0 else 0.0
+        final["tyre_sliding"] = self.tyre_sliding
+        final["tyre_damping"] = self.tyre_damping
         meta["energy"] = final

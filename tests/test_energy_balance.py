@@ -64,8 +64,10 @@ def viaduct_alone():
 
 def test_viaduct_alone_energy_balance_with_yielding_hinges_and_friction(viaduct_alone):
     """Reference viaduct alone, JRA L2 x2, 4 s, dt = 2 ms: measured max |error| = 1.7e-5 of the
-    peak input (5.96 MJ); it falls with dt as dt^2 (6.5e-5 at 4 ms), so it is the trapezoidal
-    quadrature, not generalized-alpha (rho_inf = 0.9 and 0.6 give the same error within 15 %)."""
+    peak input (5.96 MJ; P1 ductility 1.9, hinges 23 % and friction 15 % of the input). It falls
+    as dt^2 (6.5e-5 at 4 ms, 4.3e-6 at 1 ms, 1.1e-6 at 0.5 ms) and hardly depends on rho_inf
+    (4 ms: 6.6 / 6.5 / 5.7 / 9.0e-5 for rho_inf = 1 / 0.9 / 0.6 / 0.3): the trapezoidal
+    quadrature sets it, generalized-alpha's numerical dissipation at rho_inf = 0.9 is < 1e-6."""
     r = viaduct_alone[2e-3]
     rel = _check_balance(r)
     e = r.meta["energy"]
@@ -81,7 +83,7 @@ def test_viaduct_alone_energy_balance_with_yielding_hinges_and_friction(viaduct_
 
 def test_hinge_work_equals_numpy_reference(viaduct_alone):
     """energy/hinges = trapezoidal integral of M dtheta of the numpy Bilinear reference driven by
-    the recorded hinge rotation (measured agreement 1e-12 relative)."""
+    the recorded hinge rotation (measured agreement 7e-16 relative)."""
     r = viaduct_alone[2e-3]
     from vbi_exudyn.vbi_study import load_model
 
@@ -98,11 +100,13 @@ def test_hinge_work_equals_numpy_reference(viaduct_alone):
 
 @pytest.mark.parametrize("case", ["parked", "moving"])
 def test_viaduct_with_vehicles_energy_balance(case):
-    """Parked / moving traffic (2 vehicles per lane), JRA L2 x2 horizontal + vertical (x1.5,
+    """Parked / moving traffic (4 vehicles, 2 per lane), JRA L2 x2 horizontal + vertical (x1.5,
     baseline-corrected), 4 s at dt = 1 ms. Tyres lift off (parked: 631, moving: 770 airborne
-    wheel samples) and slide (15221 / 17718 sliding events); measured max |error| 4.1e-5 /
-    1.3e-5 of the peak input (11.4 / 11.8 MJ, mostly raising the bridge against gravity) and
-    6.8e-5 / 2.6e-5 of the energy dissipated in hinges, friction, damping and tyres."""
+    wheel samples, 10 / 12 contact switches) and slide (15221 / 17718 sliding events, 163 / 186 kJ
+    dissipated); measured max |error| 4.2e-5 / 1.4e-5 of the peak input (11.4 / 11.8 MJ, most of
+    it raising the bridge against gravity) and 1.7e-4 / 5.5e-5 of the energy dissipated in hinges,
+    friction, damping and tyres. The error does not change with rho_inf (0.9 / 0.6 / 0.3: 476 /
+    472 / 452 J, parked)."""
     h, v = _records(4.0, vertical_scale=1.5)
     cfg = C.CaseConfig(elements_per_span=4, duration=4.0, dt=1e-3, max_per_lane=2)
     sc = _with_friction_bearing(C.build_case(case, record=h, cfg=cfg))
@@ -191,8 +195,8 @@ def test_cable2d_strain_energy_of_a_cantilever_under_a_tip_load():
 
 def test_cable2d_damping_power_equals_exudyn_damping_matrix():
     """Damping power of the numpy Cable2D formula = q_t^T D q_t with Exudyn's own velocity
-    Jacobian D (ComputeLinearizedSystem) in the deflected state, for random velocities
-    (measured 1e-9 relative)."""
+    Jacobian D (ComputeLinearizedSystem) in a strongly deflected state (tip 1 m on 5 m), for
+    random velocities (measured 3e-16 relative)."""
     from vbi_exudyn.engine.energy import Cable2DSet
 
     sc, mbs, els, nodes = _cantilever(5.0e4, damping=0.01)
@@ -205,7 +209,7 @@ def test_cable2d_damping_power_equals_exudyn_damping_matrix():
         v = np.append(rng.normal(size=n), 0.0)
         v[:4] = 0.0  # the clamped node
         _, Pd = Cable2DSet(mbs, els, n).evaluate(q, v)
-        assert Pd == pytest.approx(float(v[:n] @ D @ v[:n]), rel=1e-6)
+        assert Pd == pytest.approx(float(v[:n] @ D @ v[:n]), rel=1e-9)
 
 
 def test_moving_force_work_closes_the_balance():

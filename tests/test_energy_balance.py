@@ -159,7 +159,8 @@ def _cantilever(P, L=5.0, EI=2.0e6, EA=1.0e9, ne=4, damping=0.0):
 
     sc, mbs = new_system()
     ground = mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-    nodes = [mbs.AddNode(eii.NodePoint2DSlope1(referenceCoordinates=[L * i / ne, 0.0, 1.0, 0.0])) for i in range(ne + 1)]
+    nodes = [mbs.AddNode(eii.NodePoint2DSlope1(referenceCoordinates=[L * i / ne, 0.0, 1.0, 0.0]))
+             for i in range(ne + 1)]
     els = [mbs.AddObject(eii.ObjectANCFCable2D(nodeNumbers=[nodes[i], nodes[i + 1]], length=L / ne, massPerLength=10.0,
                                                bendingStiffness=EI, axialStiffness=EA, bendingDamping=damping * EI,
                                                axialDamping=damping * EA)) for i in range(ne)]
@@ -184,7 +185,7 @@ def test_cable2d_strain_energy_of_a_cantilever_under_a_tip_load():
     from vbi_exudyn.engine.energy import Cable2DSet
 
     P, L, EI = 1.0e2, 5.0, 2.0e6
-    sc, mbs, els, nodes = _cantilever(P, L, EI)
+    _sc, mbs, els, nodes = _cantilever(P, L, EI)
     n = mbs.systemData.ODE2Size()
     q = np.append(mbs.systemData.GetODE2Coordinates(), 0.0)
     U, _ = Cable2DSet(mbs, els, n).evaluate(q, np.zeros(n + 1))
@@ -199,7 +200,7 @@ def test_cable2d_damping_power_equals_exudyn_damping_matrix():
     random velocities (measured 3e-16 relative)."""
     from vbi_exudyn.engine.energy import Cable2DSet
 
-    sc, mbs, els, nodes = _cantilever(5.0e4, damping=0.01)
+    _sc, mbs, els, _nodes = _cantilever(5.0e4, damping=0.01)
     n = mbs.systemData.ODE2Size()
     q = np.append(mbs.systemData.GetODE2Coordinates(), 0.0)
     mbs.systemData.SetODE2Coordinates(q[:n].tolist(), configuration=vx.engine._exu.exu.ConfigurationType.Initial)
@@ -215,9 +216,12 @@ def test_cable2d_damping_power_equals_exudyn_damping_matrix():
 def test_moving_force_work_closes_the_balance():
     """Frýba moving force (no gravity, undamped deck): the load's work = kinetic + strain
     (measured 2.5e-7 of the peak input)."""
-    from vbi_exudyn.vbi_study import load_model  # noqa: F401  (models/ on the path)
     import importlib.util
-    from vbi_exudyn.vbi_study import MODELS_DIR
+
+    from vbi_exudyn.vbi_study import (
+        MODELS_DIR,
+        load_model,  # noqa: F401  (models/ on the path)
+    )
 
     spec = importlib.util.spec_from_file_location("fryba", MODELS_DIR / "benchmarks" / "fryba.py")
     mod = importlib.util.module_from_spec(spec)

@@ -69,8 +69,8 @@ class Cable2DSet:
             o = mbs.GetObject(e)
             if o["useReducedOrderIntegration"] != 0 or o["referenceAxialStrain"] != 0 or o["referenceCurvature"] != 0:
                 raise NotImplementedError("energy accounting assumes full integration and no reference strain")
-            for k in par:
-                par[k][i] = o[k]
+            for k, arr in par.items():
+                arr[i] = o[k]
             for j, nd in enumerate(o["nodeNumbers"]):
                 self.idx[i, 4 * j:4 * j + 4] = list(sd.GetNodeLTGODE2(nd))
                 self.ref[i, 4 * j:4 * j + 4] = mbs.GetNodeParameter(nd, "referenceCoordinates")
@@ -220,7 +220,8 @@ class EnergyAccount:
                 M[np.ix_(g, g)] = 0.0
                 M[g, :] = 0.0
                 M[:, g] = 0.0
-                self.rigid.append((np.array(g), th0, np.asarray(o["centerOfMass"], dtype=float)[:2], o["mass"], o["inertia"]))
+                com = np.asarray(o["centerOfMass"], dtype=float)[:2]
+                self.rigid.append((np.array(g), th0, com, o["mass"], o["inertia"]))
         from scipy.sparse import csr_matrix
 
         self.M = csr_matrix(M)
@@ -245,7 +246,7 @@ class EnergyAccount:
                 c = list(ltg(g.node))
                 for k, obj in enumerate((g.drive_x, g.drive_y)):
                     gq.append(c[k])
-                    gae.append(list(sd.GetObjectLTGAE(obj))[0])
+                    gae.append(int(sd.GetObjectLTGAE(obj)[0]))
         self.g_q = np.array(gq, dtype=int)
         self.g_ae = np.array(gae, dtype=int)
         # bearings (monitor arrays); friction separately

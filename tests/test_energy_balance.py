@@ -240,3 +240,37 @@ def test_energy_output_is_opt_in_and_validated():
     r = vx.simulate(vx.Scenario(deck=deck, duration=0.01, dt=1e-3))
     assert not any(k.startswith("energy/") for k in r.channels) and "energy" not in r.meta
     assert math.isfinite(r.meta["wall_time_s"])
+
+
+def test_elastomeric_viaduct_with_stopper_under_wave_passage():
+    """Elastomeric layout, a shear key (gap 5 cm) and a vertical spring at A1, wave passage at
+    300 m/s (four moving ground nodes), JRA L2 x2, 4 s at 2 ms: balance within 3.4e-5 of the
+    peak input (measured); energy/bearings against an independent numpy sum of
+    1/2 k u^2 + stopper energy + trapezoidal integral of c u_t^2 (u_t by np.gradient of the
+    recorded relative displacements) within 1e-3 (measured 1.9e-4, the finite differences)."""
+    from vbi_exudyn.vbi_study import load_model
+
+    d = load_model("reference_viaduct").viaduct("elastomeric", elements_per_span=4)
+    sup = list(d.supports)
+    sup[0] = dataclasses.replace(sup[0], gap=0.05, k_stopper=2.0e8, ky=2.0e9, cy=2.0e6)
+    d = dataclasses.replace(d, supports=tuple(sup))
+    h, _ = _records(4.0)
+    sc = vx.Scenario(deck=d, duration=4.0, dt=2e-3, outputs=vx.OutputSpec(energy=True),
+                     excitation=vx.Excitation.wave_passage(speed=300.0, longitudinal=C.prepare_record(h, 4.0)))
+    r = vx.simulate(sc)
+    _check_balance(r, tol=2e-4)
+    t = r.time
+
+    def trap(f):
+        return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(t)))
+
+    W = 0.0
+    for b in d.supports:
+        u, uy = r[f"bearing/{b.name}/ux_rel"], r[f"bearing/{b.name}/uy_rel"]
+        W += 0.5 * b.kx * (u[-1] ** 2 - u[0] ** 2) + trap(b.cx * np.gradient(u, t) ** 2)
+        if b.gap is not None:
+            assert np.max(np.abs(u)) > b.gap  # the stopper engaged
+            W += 0.5 * b.k_stopper * (max(abs(u[-1]) - b.gap, 0.0) ** 2 - max(abs(u[0]) - b.gap, 0.0) ** 2)
+        if b.ky > 0:
+            W += 0.5 * b.ky * (uy[-1] ** 2 - uy[0] ** 2) + trap(b.cy * np.gradient(uy, t) ** 2)
+    assert r["energy/bearings"][-1] == pytest.approx(W, rel=1e-3)

@@ -126,15 +126,18 @@ def test_viaduct_with_vehicles_energy_balance(case):
         assert e["input_travel"] == 0
 
 
-def test_kinetic_energy_of_a_rigid_translation():
+@pytest.mark.parametrize("direction", ["x", "y"])
+def test_kinetic_energy_of_a_rigid_translation(direction):
     """Deck (pinned / rollers), point masses and a rigid pier (offset centre of mass) with a very
-    stiff hinge, ground ramped smoothly to V = 0.5 m/s: kinetic = input = 1/2 m_total V^2
-    (measured 5.1e-5: the integrator's velocity of the prescribed ground displacement is V to
-    O(dt^2)). Gravity is on (it does no work in a horizontal translation) because the rigid pier
-    without any static load failed at the first step (t = 0.6 ms) in Exudyn."""
+    stiff hinge, ground ramped smoothly to V = 0.5 m/s: kinetic = 1/2 m_total V^2 (measured
+    5.1e-5 in x, 8.9e-5 in y: the integrator's velocity of the prescribed ground displacement is
+    V to O(dt^2)); moving up, gravity = m_total g u_y and input = kinetic + gravity (measured
+    1.8e-9 / 1.0e-6 of the input). Gravity is on also for x
+    (it does no work then) because the rigid pier without any static load failed at the first
+    step (t = 0.6 ms) in Exudyn."""
     V, T = 0.5, 2.0
 
-    def ux(t):
+    def u(t):
         t = np.asarray(t, dtype=float)
         ramp = V * (t**2 / (2 * T) + (np.cos(2 * np.pi * t / T) - 1) * T / (4 * np.pi**2))
         return np.where(t < T, ramp, V * T / 2 + V * (t - T))
@@ -144,14 +147,17 @@ def test_kinetic_energy_of_a_rigid_translation():
     deck = vx.DeckSpec(spans=(20.0, 20.0), EI=1e10, EA=1e11, mass_per_length=8000.0, elements_per_span=4,
                        supports=(vx.roller(name="A1"), vx.pinned(name="P1", pier=pier), vx.roller(name="A2")))
     pms = (vx.PointMass(name="m1", x=10.0, mass=3000.0), vx.PointMass(name="m2", x=25.0, mass=5000.0))
-    sc = vx.Scenario(deck=deck, point_masses=pms, duration=2.5, dt=2e-3,
-                     ground_displacement=(ux, None), outputs=vx.OutputSpec(energy=True))
+    sc = vx.Scenario(deck=deck, point_masses=pms, duration=2.5, dt=2e-3, outputs=vx.OutputSpec(energy=True),
+                     ground_displacement=(u, None) if direction == "x" else (None, u))
     r = vx.simulate(sc)
     m_tot = 8000.0 * 40.0 + 3000.0 + 5000.0 + pier.mass + 1.0  # + the 1 kg ground node
     expected = 0.5 * m_tot * V**2
     assert r["energy/kinetic"][-1] == pytest.approx(expected, rel=2e-4)
-    assert r["energy/input"][-1] == pytest.approx(expected, rel=2e-4)
-    assert abs(r["energy/gravity"][-1]) < 1e-6 * expected
+    if direction == "x":
+        assert abs(r["energy/gravity"][-1]) < 1e-6 * expected
+    else:  # the ground node carries no weight
+        assert r["energy/gravity"][-1] == pytest.approx((m_tot - 1.0) * 9.81 * float(u(2.5)), rel=1e-5)
+    assert r["energy/input"][-1] == pytest.approx(r["energy/kinetic"][-1] + r["energy/gravity"][-1], rel=1e-5)
 
 
 def _cantilever(P, L=5.0, EI=2.0e6, EA=1.0e9, ne=4, damping=0.0):
@@ -274,3 +280,32 @@ def test_elastomeric_viaduct_with_stopper_under_wave_passage():
         if b.ky > 0:
             W += 0.5 * b.ky * (uy[-1] ** 2 - uy[0] ** 2) + trap(b.cy * np.gradient(uy, t) ** 2)
     assert r["energy/bearings"][-1] == pytest.approx(W, rel=1e-3)
+
+
+def test_tyre_and_suspension_terms_of_a_parked_quarter_car():
+    """Quarter car parked on a stiff deck under vertical ground motion (no lift-off): energy/
+    suspensions = 1/2 k_s (d^2 - d0^2) + integral c_s d_t^2 and energy/tyres = 1/2 (F^2 - F0^2) / k_t
+    + integral c_t (compression rate)^2 from the recorded channels (np.gradient rates), within
+    1e-3 (measured 1.4e-4 and 2.2e-4); the balance closes within 1e-6 of the peak input."""
+    ks, cs, kt, ct = 4.0e5, 8.0e3, 2.0e6, 5.0e2
+    car = vx.quarter_car(name="qc", body_mass=4000.0, k_suspension=ks, c_suspension=cs, unsprung_mass=400.0,
+                         k_tyre=kt, c_tyre=ct)
+    deck = vx.DeckSpec(spans=(20.0,), EI=5e11, EA=1e12, mass_per_length=10000.0, elements_per_span=4)
+    v = default_record("vertical").trimmed(3.0, 7.1).baseline_corrected().scaled(0.5)
+    sc = vx.Scenario(deck=deck, vehicles=(vx.VehiclePlacement(vehicle=car, position=10.0),), duration=4.0, dt=1e-3,
+                     excitation=vx.Excitation.uniform(vertical=v), outputs=vx.OutputSpec(energy=True, deck_points=(10.0,)))
+    r = vx.simulate(sc)
+    _check_balance(r, tol=1e-6)
+    assert r["vehicle/qc/axle1/lift_off"].sum() == 0
+    t = r.time
+
+    def trap(f):
+        return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(t)))
+
+    d = r["vehicle/qc/axle1/wheel_uy"] - r["vehicle/qc/body/uy"]
+    W_s = 0.5 * ks * (d[-1] ** 2 - d[0] ** 2) + trap(cs * np.gradient(d, t) ** 2)
+    F = r["vehicle/qc/axle1/contact_force"]
+    rate = np.gradient(r["deck/x=10/uy"] - r["vehicle/qc/axle1/wheel_uy"], t)
+    W_t = 0.5 * (F[-1] ** 2 - F[0] ** 2) / kt + trap(ct * rate ** 2)
+    assert r["energy/suspensions"][-1] == pytest.approx(W_s, rel=1e-3)
+    assert r["energy/tyres"][-1] == pytest.approx(W_t, rel=1e-3)

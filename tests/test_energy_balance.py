@@ -73,9 +73,13 @@ def test_viaduct_alone_energy_balance_with_yielding_hinges_and_friction(viaduct_
     e = r.meta["energy"]
     assert r.meta["hinges"]["P1"]["ductility"] > 1.5  # the hinge yields
     assert e["hinges"] > 0.1 * e["input"] and e["friction"] > 0.05 * e["input"]
-    # the friction bearing slid: its work is far beyond the elastic stick energy 1/2 (mu N)^2 / k
-    N = float(np.mean(r["bearing/P2/normal_force"]))
-    assert e["friction"] > 100 * 0.5 * (0.05 * N) ** 2 / 5.0e8
+    # friction: = integral V du of the recorded shear force (the monitor's read-out, 8e-15) and
+    # = the rigid-plastic Coulomb work mu N |du| along the bearing's path (measured 0.24 %: the
+    # elastic stick phases at k_stick and mu N(t) lagging one step)
+    V, u, N = r["bearing/P2/shear_force"], r["bearing/P2/ux_rel"], r["bearing/P2/normal_force"]
+    assert e["friction"] == pytest.approx(float(np.sum(0.5 * (V[1:] + V[:-1]) * np.diff(u))), rel=1e-9)
+    coulomb = float(np.sum(0.05 * 0.5 * (N[1:] + N[:-1]) * np.abs(np.diff(u))))
+    assert e["friction"] == pytest.approx(coulomb, rel=0.01)
     assert e["damping"] > 0 and e["strain_piers"] > 0
     rel4 = _check_balance(viaduct_alone[4e-3])
     assert rel < 0.5 * rel4, (rel, rel4)

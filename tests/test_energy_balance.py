@@ -2,12 +2,15 @@
 
 System checks: input = kinetic + gravity + strain + hinges + bearings + friction + tyres +
 suspensions + damping within 2 % of the peak input energy over a whole strong 4 s record, for
-the reference viaduct alone (yielding hinges, a friction bearing) and with parked and moving
-vehicles under horizontal + vertical motion (tyres lift off and slide).
+the reference viaduct alone (yielding hinges, a friction bearing), with parked and with moving
+vehicles under horizontal + vertical motion (tyres lift off and slide), for the elastomeric
+layout with a stopper under wave passage and for a moving force (measured errors 1e-7 to 4e-5).
 Term checks against independent references: kinetic energy of a rigid translation
-(1/2 m_total V^2), Cable2D strain energy of a cantilever under a tip load (P^2 L^3 / 3 EI / 2
-and Clapeyron 1/2 P delta), the Cable2D damping power against Exudyn's own damping matrix
-(q_t^T D q_t), and the hinge work against the numpy hysteresis reference integral of M dtheta.
+(1/2 m_total V^2) and gravity of a vertical one (m g u_y); Cable2D strain energy of a cantilever
+under a tip load (P^2 L^3 / (6 EI) and 1/2 P delta); Cable2D damping power against Exudyn's own
+damping matrix (q_t^T D q_t); hinge work against the numpy hysteresis reference integral of
+M dtheta; friction work against the Coulomb path integral mu N |du|; bearing, suspension and
+tyre terms against numpy sums of spring energies and integral c v^2 dt from recorded channels.
 """
 import dataclasses
 import math

@@ -31,6 +31,12 @@ Balance, every term in J::
 * ``suspensions``: ∫ F du of the suspension spring-dampers between body and axle.
 * ``balance_error``: input minus the sum of all other terms (numerical dissipation of
   generalized-α, the trapezoidal rule and contact switching).
+
+The formulation is absolute: ``kinetic`` and ``input_ground`` include the motion of the whole
+bridge with the ground (the relative-formulation input energy differs by these terms).
+A tyre that lifts off loses its (small) stored energy at the switch and a landing tyre starts
+with its spring's energy at touch-down; both end in ``balance_error``. Measured errors and the
+independent checks of every term: ``tests/test_energy_balance.py``.
 """
 from __future__ import annotations
 
@@ -43,7 +49,7 @@ TERMS = ("kinetic", "gravity", "strain_deck", "strain_piers", "hinges", "bearing
 INPUTS = ("input_ground", "input_loads", "input_travel")
 CHANNELS = ("input",) + INPUTS + TERMS + ("balance_error",)
 
-# Gauss-Legendre points on [0, 1] and weights (sum 1): 5 points for the axial, 3 for the bending term
+# Gauss-Legendre points and weights on [-1, 1]: 5 points for the axial, 3 for the bending term
 _G5, _W5 = np.polynomial.legendre.leggauss(5)
 _G3, _W3 = np.polynomial.legendre.leggauss(3)
 
@@ -144,7 +150,7 @@ class _Gravity:
     def __init__(self, mbs, n: int, exclude_loads):
         sd = mbs.systemData
         self.f = np.zeros(n + 1)
-        self.rb = []  # (i_y, i_theta, m*g_y-vector..., cx, cy, gx, gy, m)
+        self.rb = []  # (rotation index, reference angle, centre of mass in the body, m g vector)
         for i in range(sd.NumberOfLoads()):
             if i in exclude_loads:
                 continue

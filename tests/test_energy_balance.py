@@ -322,7 +322,7 @@ def test_tyre_and_suspension_terms_of_a_parked_quarter_car():
 def test_whole_real_record_with_moving_traffic():
     """Kobe 1995 Takatori EW (unscaled), 20 s window, moving traffic (3 per lane), 10 elements
     per span, dt = 2 ms: P1 ductility 5.2, 28234 tyre sliding events; measured max |error| 1.6e-5
-    of the peak input (16.4 MJ; hinges 68 %, friction 18 %, damping 9 %). About 35 s."""
+    of the peak input (16.4 MJ; hinges 68 %, friction 18 %, damping 9 %). 25-35 s."""
     try:
         gm = C.record_suite("shared", names=["kobe_takatori_ew"])[0][1]
     except vx.SpecError as e:

@@ -90,7 +90,11 @@ def test_vehicle_rolls_over_an_open_expansion_joint_without_a_kick():
 
 def test_tyres_slide_at_the_friction_limit_when_braking_too_hard():
     """A truck asked to stop from 20 m/s in 0.5 s (40 m/s^2) on the road: the tyres slide and the
-    vehicle decelerates at mu g (Coulomb), and keeps sliding until it has stopped, v0 / (mu g) later."""
+    vehicle decelerates at mu g (Coulomb), and keeps sliding until it has stopped, v0 / (mu g) later.
+
+    The slip of a sliding tyre is predicted from its committed rate and corrected after Newton; the
+    step is repeated only if the force is off mu N by more than 1 % (contact.SLIP_REPEAT_TOL), so each
+    sample is within 0.3 % of mu g (measured 0.23 %) and the mean within 3e-4 (measured 1.4e-4)."""
     from vbi_exudyn.defaults import default_deck, default_half_car
 
     car = default_half_car("truck")
@@ -100,6 +104,7 @@ def test_tyres_slide_at_the_friction_limit_when_braking_too_hard():
     res = vx.simulate(vx.Scenario(deck=default_deck(elements_per_span=4), vehicles=(pl,), duration=6.0, dt=1e-3))
     t, ax = res.time, res["vehicle/truck/body/ax"]
     sliding = (t > 1.1) & (t < 1.0 + 20.0 / (mu * 9.81) - 0.1)
-    np.testing.assert_allclose(ax[sliding], -mu * 9.81, rtol=1e-3)
+    np.testing.assert_allclose(ax[sliding], -mu * 9.81, rtol=3e-3)
+    assert abs(ax[sliding].mean() / (-mu * 9.81) - 1.0) < 3e-4
     # stopped: only the damped recovery of the tyre's elastic stretch remains
     assert np.abs(ax[t > 1.0 + 20.0 / (mu * 9.81) + 1.0]).max() < 0.2 * mu * 9.81

@@ -39,6 +39,11 @@ ROAD = -1       # location code: the wheel is on the approach road (x < 0)
 ROAD_EXIT = -3  # location code: the wheel is on the exit road (x > L)
 #: [m] extra deck length around a wheel's travel that gets connectors (expansion-joint shifts)
 JOINT_MARGIN = 2.0
+#: relative band around mu N within which the tyre force is taken as on the limit
+SLIP_TOL = 1.0e-3
+#: a tyre force off the limit by more than this fraction of mu N repeats the step; smaller
+#: deviations are corrected in the slip carried into the next step (no repetition)
+SLIP_REPEAT_TOL = 1.0e-2
 
 
 class ContactSet:
@@ -80,7 +85,13 @@ class ContactSet:
         self.kx = np.array([r["axle"].k_longitudinal for r in rows])
         self.cx = np.array([r["axle"].c_longitudinal for r in rows])
         self.mu_x = np.array([r["axle"].tyre_friction if r["axle"].tyre_friction is not None else np.inf for r in rows])
-        self.slip = np.zeros(len(rows))  # longitudinal tyre slip [m] (committed as spring offset)
+        self.slip = np.zeros(len(rows))  # longitudinal tyre slip [m] (enters the spring offset)
+        # slip at the last converged step and its rate: a sliding tyre's slip is predicted for the
+        # next step, so steady sliding needs no step repetition (only onset and re-sticking do)
+        self.slip_c = np.zeros(len(rows))
+        self.slip_rate = np.zeros(len(rows))
+        self.slip_acc = np.zeros(len(rows))
+        self.t_c = 0.0
         self.h = np.array([r["built"].contact_height for r in rows])
         self.lever = np.array([r["built"].lever for r in rows])
         self.contact_node = [r["built"].contact_node for r in rows]
@@ -124,6 +135,7 @@ class ContactSet:
         self.switches = 0
         self.lift_events = 0
         self.slide_events = 0
+        self.repeats = {"contact": 0, "tyre_slip": 0}
 
     def _add_connector(self, mbs, m0, r):
         ax = r["axle"]
@@ -180,6 +192,8 @@ class ContactSet:
     def place(self, mbs, t_next: float, q_ext: np.ndarray) -> None:
         """Move every contact to its position at ``t_next`` (called in PreStep and before statics)."""
         s_travel, vx = self.travel(t_next)
+        h = max(t_next - self.t_c, 0.0)
+        self.slip = self.slip_c + (self.slip_rate + 0.5 * self.slip_acc * h) * h
         x = self._material(s_travel, q_ext)
         self.x, self.vx = x, vx
         self.flips[:] = 0
@@ -298,21 +312,50 @@ class ContactSet:
         return self.kx * (xv - xd - offset) + self.cx * (vxv - vxd) + self.extra[:, 0]
 
     def _tyre_sliding(self, mbs, q_ext, v_ext, fn) -> bool:
-        """Return mapping of the tyre friction limit mu N on the converged state; True if a tyre slid."""
+        """Return mapping of the tyre friction limit mu N on the converged state; True if the slip changed.
+
+        A tyre over the limit slides by the excess; a tyre whose predicted slip overshot (force
+        below the limit by more than ``SLIP_TOL``) gets its slip reduced towards the limit, or sticks
+        if that would reverse the step's slip.
+        """
         if not np.any(np.isfinite(self.mu_x)):
             return False
         f = self.longitudinal_force(q_ext, v_ext)
         lim = self.mu_x * np.maximum(fn, 0.0)
-        over = self.in_contact & (np.abs(f) > lim * (1.0 + 1e-6) + 1e-9 * self.kx)
-        if not over.any():
+        d = self.slip - self.slip_c
+        s = np.sign(d)
+        tol = lim * SLIP_TOL + 1e-9 * self.kx
+        over = self.in_contact & (np.abs(f) > lim + tol)
+        under = self.in_contact & ~over & (s != 0.0) & (s * f < lim - tol)
+        if not (over.any() or under.any()):
             return False
-        for c in np.flatnonzero(over):
-            self.slip[c] += (abs(f[c]) - lim[c]) / self.kx[c] * np.sign(f[c])
+        new = self.slip.copy()
+        new[over] += (np.abs(f[over]) - lim[over]) / self.kx[over] * np.sign(f[over])
+        cand = self.slip + (f - s * lim) / self.kx
+        reverses = np.sign(cand - self.slip_c) != s
+        new[under] = np.where(reverses[under], self.slip_c[under], cand[under])
+        for c in np.flatnonzero(over | under):
+            self.slip[c] = new[c]
             loc = self.location[c]
             off = [float((self.x[c] if loc < 0 else 0.0) + self.gap_offset[c] + self.slip[c]), float(self.h[c] + self.r[c]), 0.0]
             mbs.SetObjectParameter(self.active_conn[c][1], "offset", off)
         self.slide_events += int(over.sum())
+        big = np.abs(np.abs(f) - lim) > lim * SLIP_REPEAT_TOL + 1e-9 * self.kx
+        if not np.any((over | under) & big):
+            return False
+        self.repeats["tyre_slip"] += 1
         return True
+
+    def commit(self, t: float) -> None:
+        """Commit the converged step's tyre slip and its rate (PostStep)."""
+        h = t - self.t_c
+        sliding = self.in_contact & (h > 0.0) & (self.slip != self.slip_c)
+        rate = np.where(sliding, (self.slip - self.slip_c) / (h if h > 0 else 1.0), 0.0)
+        # rate change only between two consecutive sliding steps (onset: first order)
+        self.slip_acc = np.where(sliding & (self.slip_rate != 0.0), (rate - self.slip_rate) / (h if h > 0 else 1.0), 0.0)
+        self.slip_rate = rate
+        self.slip_c = self.slip.copy()
+        self.t_c = float(t)
 
     def post_newton(self, mbs, q_ext, v_ext) -> float:
         """Active-set update (lift-off, landing, tyre sliding); DISCONTINUOUS_REPEAT if anything switched."""
@@ -338,4 +381,5 @@ class ContactSet:
         self.switches += int(lift.sum() + land.sum())
         if self.has_explicit:
             self._apply_explicit(mbs, q_ext)
+        self.repeats["contact"] += 1
         return DISCONTINUOUS_REPEAT

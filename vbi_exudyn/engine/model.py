@@ -432,6 +432,7 @@ def _run(model: CompiledModel) -> Results:
                 return cs.post_newton(mbs_, _ext(sdata.GetODE2Coordinates()), _ext(sdata.GetODE2Coordinates_t()))
 
             hooks.post_newton.append(active_set)
+            hooks.post_step.append(lambda mbs_, t: cs.commit(t))
 
     qb, vb, ab = np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1)  # state + an appended zero
 
@@ -464,6 +465,7 @@ def _run(model: CompiledModel) -> Results:
             "steps": int(state["step"]) - 1,
             "python_callback_s": float(hooks.seconds), "python_callbacks": int(hooks.calls), "contact_switches": int(cs.switches) if cs else 0,
             "tyre_slide_events": int(cs.slide_events) if cs else 0,
+            "step_repeats": dict(cs.repeats) if cs else {},
             "hinges": hinge_meta,
             "unseated_bearings": [b.name for b, u in zip(model._sub.bearings, model._monitor.unseated) if u]}
     t_end = float(t_arr[-1]) if len(t_arr) else 0.0

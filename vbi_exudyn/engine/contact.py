@@ -37,6 +37,7 @@ TENSION_TOL = 1.0e-9
 PENETRATION_TOL = 1.0e-9
 ROAD = -1       # location code: the wheel is on the approach road (x < 0)
 ROAD_EXIT = -3  # location code: the wheel is on the exit road (x > L)
+_ROAD_S = np.array([1.0, 0.0, 0.0, 0.0])
 #: [m] extra deck length around a wheel's travel that gets connectors (expansion-joint shifts)
 JOINT_MARGIN = 2.0
 #: relative band around mu N within which the tyre force is taken as on the limit
@@ -136,6 +137,8 @@ class ContactSet:
         self.lift_events = 0
         self.slide_events = 0
         self.repeats = {"contact": 0, "tyre_slip": 0}
+        self._fn_last = None  # contact forces of the last PostNewton (the converged state), for the recorder
+        self._load_set = {}  # deck-side load index -> last (fx, fy) sent; the vehicle-side load mirrors it
 
     def _add_connector(self, mbs, m0, r):
         ax = r["axle"]
@@ -194,6 +197,7 @@ class ContactSet:
         s_travel, vx = self.travel(t_next)
         h = max(t_next - self.t_c, 0.0)
         self.slip = self.slip_c + (self.slip_rate + 0.5 * self.slip_acc * h) * h
+        self._fn_last = None
         x = self._material(s_travel, q_ext)
         self.x, self.vx = x, vx
         self.flips[:] = 0
@@ -204,38 +208,46 @@ class ContactSet:
             self.r = np.asarray(self.roughness.elevation(x), dtype=float)
             self.r_slope = np.asarray(self.roughness.slope(x), dtype=float)
         S, dS = self.deck.hermite(e, xi)
+        # Python scalars in the per-wheel loop: numpy scalar indexing costs ~10x more per access
+        loc_l, old_l = loc.tolist(), self.location.tolist()
+        xi_l, x_l = xi.tolist(), x.tolist()
+        g_l = (self.gap_offset + self.slip).tolist()
+        hr_l = (self.h + self.r).tolist()
+        rough = self.roughness is not None
+        set_obj, set_mk, set_ld = mbs.SetObjectParameter, mbs.SetMarkerParameter, mbs.SetLoadParameter
         for c in range(self.n):
-            table = self.conn[c]
-            if loc[c] != self.location[c]:
-                if loc[c] not in table:
-                    raise RuntimeError(f"{self.names[c]}: no connector prepared at location {loc[c]} (x = {x[c]:.3f} m)")
+            lc = loc_l[c]
+            if lc != old_l[c]:
+                table = self.conn[c]
+                if lc not in table:
+                    raise RuntimeError(f"{self.names[c]}: no connector prepared at location {lc} (x = {x_l[c]:.3f} m)")
                 if self.active_conn[c] is not None:
-                    mbs.SetObjectParameter(self.active_conn[c][1], "activeConnector", False)
+                    set_obj(self.active_conn[c][1], "activeConnector", False)
                     if self.active_conn[c][2] >= 0:
-                        mbs.SetLoadParameter(self.active_conn[c][2], "loadVector", [0.0, 0.0, 0.0])
-                self.active_conn[c] = table[loc[c]]
-                self.location[c] = loc[c]
+                        set_ld(self.active_conn[c][2], "loadVector", [0.0, 0.0, 0.0])
+                        self._load_set[self.active_conn[c][2]] = (0.0, 0.0)
+                self.active_conn[c] = table[lc]
+                self.location[c] = lc
                 if self.in_contact[c]:
-                    mbs.SetObjectParameter(self.active_conn[c][1], "activeConnector", True)
-                if loc[c] < 0:
-                    self.idx_y[c] = self.ground_y[loc[c]]
-                    self.idx_x[c] = self.ground_x[loc[c]]
+                    set_obj(self.active_conn[c][1], "activeConnector", True)
+                if lc < 0:
+                    self.idx_y[c] = self.ground_y[lc]
+                    self.idx_x[c] = self.ground_x[lc]
                 else:
-                    b0, b1 = self.deck_base[e[c]], self.deck_base[e[c] + 1]
+                    b0, b1 = self.deck_base[lc], self.deck_base[lc + 1]
                     self.idx_y[c] = (b0 + 1, b0 + 3, b1 + 1, b1 + 3)
                     self.idx_x[c] = (b0 + 0, b0 + 2, b1 + 0, b1 + 2)
             m0, conn, _ = self.active_conn[c]
-            if loc[c] < 0:
-                mbs.SetObjectParameter(conn, "offset", [float(x[c] + self.gap_offset[c] + self.slip[c]),
-                                                        float(self.h[c] + self.r[c]), 0.0])
+            g = g_l[c]
+            if lc < 0:
+                set_obj(conn, "offset", [x_l[c] + g, hr_l[c], 0.0])
             else:
-                mbs.SetMarkerParameter(m0, "localPosition", [float(xi[c]), 0.0, 0.0])
-                g = float(self.gap_offset[c] + self.slip[c])
-                if self.roughness is not None or g != 0.0 or self._had_gap[c]:
-                    mbs.SetObjectParameter(conn, "offset", [g, float(self.h[c] + self.r[c]), 0.0])
+                set_mk(m0, "localPosition", [xi_l[c], 0.0, 0.0])
+                if rough or g != 0.0 or self._had_gap[c]:
+                    set_obj(conn, "offset", [g, hr_l[c], 0.0])
                 self._had_gap[c] = g != 0.0
         road = loc < 0
-        self.S = np.where(road[:, None], np.array([1.0, 0.0, 0.0, 0.0]), S)
+        self.S = np.where(road[:, None], _ROAD_S, S)
         self.dS = np.where(road[:, None], 0.0, dS)
         if self.has_explicit:
             self._apply_explicit(mbs, q_ext)
@@ -277,15 +289,18 @@ class ContactSet:
     def _apply_explicit(self, mbs, q_ext):
         """Explicit load pair for the convective contact velocity and the longitudinal damper."""
         w_slope = np.einsum("ij,ij->i", self.dS, q_ext[self.idx_y])
-        fy = -self.cy * self.vx * (w_slope + self.r_slope)
-        fx = -self.cx * self.vx
-        fx = np.where(self.in_contact, fx, 0.0)
-        fy = np.where(self.in_contact, fy, 0.0)
+        fy = np.where(self.in_contact, -self.cy * self.vx * (w_slope + self.r_slope), 0.0)
+        fx = np.where(self.in_contact, -self.cx * self.vx, 0.0)
         self.extra = np.stack([fx, fy], axis=1)
-        for c in range(self.n):
+        # only loads whose value changed are sent (constant speed on the road: none)
+        last = self._load_set
+        set_ld = mbs.SetLoadParameter
+        for c, fxc, fyc in zip(range(self.n), fx.tolist(), fy.tolist()):
             ld = self.active_conn[c][2]
-            mbs.SetLoadParameter(ld, "loadVector", [float(fx[c]), float(fy[c]), 0.0])
-            mbs.SetLoadParameter(self.vehicle_load[c], "loadVector", [float(-fx[c]), float(-fy[c]), 0.0])
+            if last.get(ld) != (fxc, fyc):
+                set_ld(ld, "loadVector", [fxc, fyc, 0.0])
+                set_ld(self.vehicle_load[c], "loadVector", [-fxc, -fyc, 0.0])
+                last[ld] = (fxc, fyc)
 
     # ------------------------------------------------------------------ forces from the state
     def forces(self, q_ext: np.ndarray, v_ext: np.ndarray):
@@ -360,6 +375,7 @@ class ContactSet:
     def post_newton(self, mbs, q_ext, v_ext) -> float:
         """Active-set update (lift-off, landing, tyre sliding); DISCONTINUOUS_REPEAT if anything switched."""
         fn, comp = self.forces(q_ext, v_ext)
+        self._fn_last = fn
         slid = self._tyre_sliding(mbs, q_ext, v_ext, fn)
         if not self.unilateral:
             return DISCONTINUOUS_REPEAT if slid else 0.0

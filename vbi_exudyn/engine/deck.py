@@ -42,9 +42,19 @@ class BuiltDeck:
         """
         le = self.element_length[e]
         s = xi_m / le
-        S = np.stack([1 - 3 * s**2 + 2 * s**3, le * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, le * (-s**2 + s**3)], axis=1)
-        dS = np.stack([(-6 * s + 6 * s**2) / le, 1 - 4 * s + 3 * s**2, (6 * s - 6 * s**2) / le, -2 * s + 3 * s**2], axis=1)
+        pw = np.power.outer(s, _POW)  # (n, 4): 1, s, s^2, s^3
+        S = pw @ _HERMITE
+        S[:, 1::2] *= le[:, None]
+        dS = pw[:, :3] @ _HERMITE_D
+        dS[:, 0::2] /= le[:, None]
         return S, dS
+
+
+_POW = np.arange(4.0)
+# cubic Hermite shape functions N_k(s) = sum_p s^p _HERMITE[p, k] (slope columns scaled by le)
+_HERMITE = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [-3.0, -2.0, 3.0, -1.0], [2.0, 1.0, -2.0, 1.0]])
+# their s-derivatives: dN_k/ds = sum_p s^p _HERMITE_D[p, k]; divided by le for d/dx (value columns)
+_HERMITE_D = np.array([[0.0, 1.0, 0.0, 0.0], [-6.0, -4.0, 6.0, -2.0], [6.0, 3.0, -6.0, 3.0]])
 
 
 def build_deck(mbs, deck: DeckSpec, *, gravity: float, self_weight: bool) -> BuiltDeck:

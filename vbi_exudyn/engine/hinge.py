@@ -64,7 +64,9 @@ class HingeSet:
     _groups: List[_Group] = field(default_factory=list, repr=False)
     _rows: List[tuple] = field(default_factory=list, repr=False)
     _t: List[float] = field(default_factory=list, repr=False)
-    _rec: List[np.ndarray] = field(default_factory=list, repr=False)
+    _states: List[tuple] = field(default_factory=list, repr=False)  # group states per sample
+    _hist: np.ndarray = field(default=None, repr=False)  # (nsamples, 4, n), built on first access
+    _hooks: object = field(default=None, repr=False)
     _objects: list = field(default_factory=list, repr=False)
     _keepalive: list = field(default_factory=list, repr=False)
     _var_names: Dict[int, tuple] = field(default_factory=dict, repr=False)
@@ -84,10 +86,28 @@ class HingeSet:
         """Recorded times [s], shape (nsamples,)."""
         return np.asarray(self._t, dtype=float)
 
+    def _history(self) -> np.ndarray:
+        """(nsamples, 4, n) rotation, moment, plastic rotation, dissipated energy (built once)."""
+        if self._hist is None or len(self._hist) != len(self._states):
+            n, ns = len(self.names), len(self._states)
+            h = np.empty((ns, 4, n))
+            for gi, g in enumerate(self._groups):
+                sts = [st[gi] for st in self._states]
+                # one State over all samples: the law's functions are elementwise
+                data = {f: np.concatenate([s_.data[f] for s_ in sts]) for f in sts[0].data} if sts else {}
+                if not sts:
+                    continue
+                big = hb.State(g.law, data)
+                cols = [big["theta"], big["moment"], hb.plastic_rotation(big), hb.dissipated_energy(big)]
+                for k, c in enumerate(cols):
+                    h[:, k, g.idx] = np.asarray(c).reshape(ns, len(g.idx))
+            self._hist = h
+        return self._hist
+
     def _channel(self, k: int, name: str) -> np.ndarray:
-        if not self._rec:
+        if not self._states:
             return np.zeros(0)
-        return np.asarray([r[k, self.index(name)] for r in self._rec])
+        return self._history()[:, k, self.index(name)].copy()
 
     def rotation(self, name: str) -> np.ndarray:
         """Hinge rotation θ [rad] history."""
@@ -146,34 +166,32 @@ class HingeSet:
         self._offset = out - th
 
     def _read(self, mbs, with_offset=True) -> np.ndarray:
-        q = np.append(mbs.systemData.GetODE2Coordinates(), 0.0)  # index -1 reads the appended 0
+        if self._hooks is not None and with_offset:
+            q = self._hooks.q_ext(mbs)  # shared by all PostStep consumers
+        else:
+            q = np.append(mbs.systemData.GetODE2Coordinates(), 0.0)  # index -1 reads the appended 0
         th = q[self._i1] - q[self._i0]
         return th + self._offset if with_offset else th
 
     def _record(self, t):
-        n = len(self.names)
-        r = np.empty((4, n))
-        for g in self._groups:
-            r[0, g.idx] = g.state["theta"]
-            r[1, g.idx] = g.state["moment"]
-            r[2, g.idx] = hb.plastic_rotation(g.state)
-            r[3, g.idx] = hb.dissipated_energy(g.state)
+        # committed states are immutable: keeping references is enough (channels built on access)
         if self._t and float(t) == self._t[-1]:
             # Exudyn also calls PostStep once at the initial time: keep one sample per time
             self._t.pop()
-            self._rec.pop()
+            self._states.pop()
         self._t.append(float(t))
-        self._rec.append(r)
+        self._states.append(tuple(g.state for g in self._groups))
 
     def _refresh_uf_inputs(self):
+        sym = self._var_names
         for g in self._groups:
-            rows = g.state.rows()
-            for p, i in enumerate(g.idx):
-                self._rows[i] = rows[p]
-                vn = self._var_names.get(int(i))
+            rows = list(zip(*[g.state.data[f].tolist() for f in g.law.fields]))
+            for i, row in zip(g.idx.tolist(), rows):
+                self._rows[i] = row
+                vn = sym.get(i) if sym else None
                 if vn is not None:
-                    exu.symbolic.variables.Set(vn[0], rows[p][0])
-                    exu.symbolic.variables.Set(vn[1], rows[p][1])
+                    exu.symbolic.variables.Set(vn[0], row[0])
+                    exu.symbolic.variables.Set(vn[1], row[1])
 
     def _post_step(self, mbs, t):
         if self._i0 is None:
@@ -258,7 +276,7 @@ def add_hinges(mbs, hooks: StepHooks, specs: Sequence, marker_pairs: Sequence, n
     n = len(specs)
     kinds = [("symbolic" if _supports_symbolic(l) else "python") if user_function == "auto" else user_function
              for l in specs]
-    hs = HingeSet(names=names, laws=specs, uf_kind=kinds)
+    hs = HingeSet(names=names, laws=specs, uf_kind=kinds, _hooks=hooks)
 
     # group equal specs so each group commits with one vectorised call
     by_law: Dict[object, list] = {}

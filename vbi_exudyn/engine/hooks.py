@@ -34,6 +34,16 @@ class StepHooks:
     #: wall time [s] spent inside the hooks (Python callbacks), accumulated
     seconds: float = 0.0
     calls: int = 0
+    _q: object = None
+
+    def q_ext(self, mbs):
+        """ODE2 coordinates with an appended 0 (index -1 / n reads it), fetched once per callback."""
+        if self._q is None:
+            import numpy as np
+
+            q = mbs.systemData.GetODE2Coordinates()
+            self._q = np.append(q, 0.0)
+        return self._q
 
     def install(self, mbs) -> None:
         """Install one dispatcher per non-empty hook list on ``mbs``."""
@@ -42,6 +52,7 @@ class StepHooks:
         if pre:
             def _pre(mbs_, t):
                 t0 = clock()
+                self._q = None
                 for f in pre:
                     f(mbs_, t)
                 self.seconds += clock() - t0
@@ -51,6 +62,7 @@ class StepHooks:
         if newton:
             def _newton(mbs_, t):
                 t0 = clock()
+                self._q = None
                 err = 0.0
                 for f in newton:
                     e = f(mbs_, t)
@@ -63,8 +75,10 @@ class StepHooks:
         if post:
             def _post(mbs_, t):
                 t0 = clock()
+                self._q = None
                 for f in post:
                     f(mbs_, t)
+                self._q = None
                 self.seconds += clock() - t0
                 self.calls += 1
                 return True

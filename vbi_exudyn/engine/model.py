@@ -382,7 +382,9 @@ def _make_recorder(mbs, scenario, deck: BuiltDeck, sub: BuiltSubstructure, monit
         cs = contacts
 
         def contact_channels(q, v, a):
-            fn, _ = cs.forces(q, v)
+            fn = cs._fn_last  # computed by PostNewton on this converged state
+            if fn is None:
+                fn, _ = cs.forces(q, v)
             fn = np.where(cs.in_contact, fn, 0.0)
             return np.concatenate([fn, (~cs.in_contact).astype(float), cs.x])
 
@@ -419,17 +421,17 @@ def _run(model: CompiledModel) -> Results:
     if mon.friction:
         # slip limit mu N(t) from the last converged normal force; commit the slip once per step
         hooks.pre_step.append(lambda mbs_, t: mon.update_limits(mbs_))
-        hooks.post_step.append(lambda mbs_, t: mon.commit(_ext(np.asarray(sdata.GetODE2Coordinates()))))
+        hooks.post_step.append(lambda mbs_, t: mon.commit(hooks.q_ext(mbs_)))
     if model._forces is not None:
         hooks.pre_step.append(lambda mbs_, t: model._forces.place(mbs_, t))
     if cs is not None:
         def place(mbs_, t):
-            cs.place(mbs_, t, _ext(sdata.GetODE2Coordinates()))  # t = end of the step
+            cs.place(mbs_, t, hooks.q_ext(mbs_))  # t = end of the step
 
         hooks.pre_step.append(place)
         if cs.unilateral or np.any(np.isfinite(cs.mu_x)):
             def active_set(mbs_, t):
-                return cs.post_newton(mbs_, _ext(sdata.GetODE2Coordinates()), _ext(sdata.GetODE2Coordinates_t()))
+                return cs.post_newton(mbs_, hooks.q_ext(mbs_), _ext(sdata.GetODE2Coordinates_t()))
 
             hooks.post_newton.append(active_set)
             hooks.post_step.append(lambda mbs_, t: cs.commit(t))
@@ -442,7 +444,7 @@ def _run(model: CompiledModel) -> Results:
         state["step"] += 1
         if k % every:
             return
-        qb[:n] = sdata.GetODE2Coordinates()
+        qb = hooks.q_ext(mbs_)
         if state["nonfinite"] is None and not np.isfinite(qb.sum()):
             state["nonfinite"] = t
         vb[:n] = sdata.GetODE2Coordinates_t()

@@ -41,43 +41,58 @@ class Recorder:
 
     def start(self, n_records: int) -> None:
         nc = len(self.names)
-        # linear channels as padded (index, weight) tables: a fancy-index gather beats a sparse
-        # matrix-vector product for a few hundred short rows
+        # per step only the state entries the linear channels need are copied (one gather per
+        # state); the channels themselves are formed once, vectorised over time, in channels()
         self.tables = {}
+        self.raw = {}
         for src, rows in self._rows.items():
             if not rows:
                 continue
             per = {}
             for k, i, w in rows:
                 per.setdefault(k, []).append((i, w))
+            used = np.unique([i for _, i, _ in rows])
+            pos = {int(i): j for j, i in enumerate(used)}
             width = max(len(v) for v in per.values())
             ch = np.array(sorted(per), dtype=int)
-            idx = np.full((len(ch), width), self.n_ext - 1, dtype=int)  # pad with the appended zero
+            idx = np.full((len(ch), width), len(used), dtype=int)  # pad: a zero column appended later
             wts = np.zeros((len(ch), width))
             for r, k in enumerate(ch):
                 for c, (i, w) in enumerate(per[k]):
-                    idx[r, c], wts[r, c] = i, w
-            self.tables[src] = (ch, idx, wts)
+                    idx[r, c], wts[r, c] = pos[i], w
+            self.tables[src] = (ch, idx, wts, used)
+            self.raw[src] = np.empty((n_records, len(used)))
         self.const = np.array(self._const)
-        self.data = np.empty((n_records, nc))
+        self.data = np.zeros((n_records, nc))
         self.time = np.empty(n_records)
         self.count = 0
 
     def record(self, t: float, q_ext, v_ext, a_ext) -> None:
         if self.count >= len(self.time):  # adaptive steps may add records
-            self.data = np.concatenate([self.data, np.empty_like(self.data)])
+            self.data = np.concatenate([self.data, np.zeros_like(self.data)])
             self.time = np.concatenate([self.time, np.empty_like(self.time)])
-        row = self.data[self.count]
-        row[:] = self.const
+            for src in self.raw:
+                self.raw[src] = np.concatenate([self.raw[src], np.empty_like(self.raw[src])])
+        k = self.count
         states = {"q": q_ext, "v": v_ext, "a": a_ext}
-        for src, (ch, idx, wts) in self.tables.items():
-            row[ch] += np.einsum("ij,ij->i", wts, states[src][idx])
-        for first, cnt, f in self._funcs:
-            row[first:first + cnt] = f(q_ext, v_ext, a_ext)
-        self.time[self.count] = t
+        for src, (_, _, _, used) in self.tables.items():
+            self.raw[src][k] = states[src][used]
+        if self._funcs:
+            row = self.data[k]
+            for first, cnt, f in self._funcs:
+                row[first:first + cnt] = f(q_ext, v_ext, a_ext)
+        self.time[k] = t
         self.count += 1
 
     def channels(self):
         n = self.count
-        return self.time[:n].copy(), {name: self.data[:n, k].copy() for k, name in enumerate(self.names)}, \
+        data = self.data[:n].copy()
+        for src, (ch, idx, wts, used) in self.tables.items():
+            raw = np.concatenate([self.raw[src][:n], np.zeros((n, 1))], axis=1)
+            data[:, ch] = np.einsum("rw,trw->tr", wts, raw[:, idx])
+        lin = np.zeros(len(self.names), dtype=bool)
+        for src, (ch, *_rest) in self.tables.items():
+            lin[ch] = True
+        data[:, lin] += self.const[lin]
+        return self.time[:n].copy(), {name: data[:, k].copy() for k, name in enumerate(self.names)}, \
             dict(zip(self.names, self.units))

@@ -115,8 +115,10 @@ def _load_history(out_dir, record, case):
 def run_study(out_dir, *, executor="local", workers=None, scheduler=None, resume=False, quick=False, **overrides):
     """Run every (record, case), then write report.md, table.csv, modal.json and the figures.
 
-    Runs sequentially (or in a local process pool with ``workers > 1``) with ``vx.simulate``;
-    ``vbi_exudyn.study.run_grid`` is not used because it does not exist yet in this checkout."""
+    Runs sequentially (or in a local process pool with ``workers > 1``) with ``vx.simulate``. Each
+    run writes its metrics (JSON) and decimated histories (NPZ) under ``out_dir/runs`` for the
+    report's figures. (``vbi_exudyn.study.run_grid`` — Dask, resumable stores — is the tool for
+    larger parameter grids; this study keeps its own pool so the report can read the histories.)"""
     import pandas as pd
 
     p = dict(PARAMETERS)

@@ -12,3 +12,7 @@ from .specs import *  # noqa: F401,F403
 from .results import Results  # noqa: F401
 from .engine.model import CompiledModel, compile_scenario, simulate  # noqa: F401
 from .roughness import RoughnessProfile, iso8608_profile, profile_from_file  # noqa: F401
+# post-processing; the functions stay in their modules (vx.vehicle_safety.vehicle_safety,
+# vx.comfort.comfort) so that the package attributes keep naming the modules
+from .vehicle_safety import VehicleSafety, safety_summary, safety_table  # noqa: F401
+from .comfort import AxisComfort, ComfortReport, comfort_table  # noqa: F401

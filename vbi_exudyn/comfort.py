@@ -165,7 +165,7 @@ def analog_sections(weighting="Wk") -> list:
 
 def _slowest_time_constant(weighting) -> float:
     slow = _INF
-    for b, a, _ in analog_sections(weighting):
+    for _b, a, _ in analog_sections(weighting):
         r = np.roots(a)
         slow = min(slow, float(np.min(np.abs(r.real))))
     return 1.0 / slow

@@ -28,7 +28,7 @@ import numpy as np
 
 from .errors import SpecError, check_nonnegative, check_positive
 
-__all__ = ["VehicleSafety", "vehicle_safety", "airborne_intervals", "safety_table", "safety_summary"]
+__all__ = ["VehicleSafety", "airborne_intervals", "safety_summary", "safety_table", "vehicle_safety"]
 
 _WHEEL_3D = re.compile(r"^axle(\d+)([LR])$")
 _WHEEL_2D = re.compile(r"^axle(\d+)$")
@@ -150,6 +150,12 @@ def _wheel_key(w: str):
     return (int(m.group(1)), m.group(2) if m.lastindex == 2 else "")
 
 
+def _channel(results, name: str) -> np.ndarray:
+    if name not in results:
+        raise SpecError("channel", name, "missing from the results")
+    return np.asarray(results[name], dtype=float)
+
+
 def _per_vehicle(value, name: str, field_: str):
     if value is None:
         return None
@@ -223,29 +229,23 @@ def vehicle_safety(results, *, vehicles=None, liftoff_threshold: float = 0.5,
         dim = dims.pop()
         base = f"vehicle/{name}"
 
-        def channel(w, q):
-            n = f"{base}/{w}/{q}"
-            if n not in results:
-                raise SpecError("channel", n, "missing from the results")
-            return np.asarray(results[n], dtype=float)
-
-        P = {w: channel(w, "contact_force") for w in wheels}
-        lift = {w: channel(w, "lift_off")[sel] for w in wheels}
+        P = {w: _channel(results, f"{base}/{w}/contact_force") for w in wheels}
+        lift = {w: _channel(results, f"{base}/{w}/lift_off")[sel] for w in wheels}
         if name in meta_loads:
             src = "meta"
-            P0 = {}
+            P0, fld = {}, {}
             for w in wheels:
                 if w not in meta_loads[name]:
                     raise SpecError(f"meta.static_wheel_loads[{name}]", sorted(meta_loads[name]), f"has no {w!r}")
                 P0[w] = float(meta_loads[name][w])
-            fld = lambda w: f"meta.static_wheel_loads[{name}][{w}]"  # noqa: E731
+                fld[w] = f"meta.static_wheel_loads[{name}][{w}]"
         else:
             src = "first_sample"
             P0 = {w: float(P[w][0]) for w in wheels}
-            fld = lambda w: f"{base}/{w}/contact_force[0]"  # noqa: E731
+            fld = {w: f"{base}/{w}/contact_force[0]" for w in wheels}
         for w in wheels:
             if not (math.isfinite(P0[w]) and P0[w] > 0):
-                raise SpecError(fld(w), P0[w], "static wheel load must be > 0")
+                raise SpecError(fld[w], P0[w], "static wheel load must be > 0")
         ratio, t_ratio = {}, {}
         for w in wheels:
             r = (P0[w] - P[w][sel]) / P0[w]

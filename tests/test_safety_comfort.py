@@ -77,29 +77,57 @@ def test_sections_equal_annex_a_formula():
         np.testing.assert_allclose(h, weighting_response(f, w), rtol=1e-12, err_msg=w)
 
 
-# (2) analytic weighting vs ISO 2631-1 Table 3 -------------------------------------------------------
-# ISO 2631-1:1997 Table 3 (factors x 1000, here / 1000), nominal third-octave centre frequencies.
-# Not read from the standard itself (not available to us): transcribed in two independent public
-# code bases found with the project's `search`/`find_string` tools (a quarter-car EV suspension study,
-# "CMM3 Group 16", `ISO_2631_WEIGHTS`, and an ADXL343 whole-body-vibration logger, `REF_WK`/`REF_WD`);
-# both give the same Wk column. Wd is only in the second, which itself warns that its tail is not
-# trustworthy; its values from 10 Hz up disagree with the Annex A formula and with the other Wk
-# column's pattern, so only 0.5-8 Hz is used.
-TABLE3_F = (0.5, 0.63, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0, 10.0, 12.5, 16.0, 20.0, 25.0,
-            31.5, 40.0, 50.0, 63.0, 80.0)
-TABLE3_WK = (0.418, 0.459, 0.477, 0.482, 0.484, 0.494, 0.531, 0.631, 0.804, 0.967, 1.039, 1.054, 1.036, 0.988,
-             0.902, 0.768, 0.636, 0.513, 0.405, 0.314, 0.246, 0.186, 0.132)
-TABLE3_WD = (0.853, 0.944, 0.992, 1.011, 1.008, 0.968, 0.890, 0.776, 0.642, 0.512, 0.409, 0.323, 0.253)
+# (2) analytic weighting vs ISO 2631-1 Tables 3 and 4 ----------------------------------------------
+# ISO 2631-1:1997 Table 3 (Wk, Wd, Wf) and Table 4 (Wc, We, Wj): weighting factors x 1000 at the
+# nominal third-octave centre frequencies. The standard itself is not available to us; the values
+# are the transcription in a public `ISO2631Analyzer` script (found with the project's
+# `find_string` tool, file id 25104960787, "Exact frequency weightings from ISO 2631-1 Tables 3 and
+# 4"). Its Wk column agrees digit for digit with two other public transcriptions (a quarter-car EV
+# study, `ISO_2631_WEIGHTS`, id 34140750077, and an ADXL343 vibration logger, `REF_WK`, id
+# 70254740123). Values are kept as printed (strings) so that the tolerance is one unit of the last
+# printed digit. Two entries are single-digit slips of that transcription and are checked to be
+# off instead: Wd 10 Hz "212" (neighbours and the second transcription give 0.201-0.202) and Wj 4 Hz
+# "528" (the curve rises 524 -> 628 -> 793; the formula gives 628.1).
+TABLE_34 = {
+    "Wk": "0.1 31.2 0.125 48.6 0.16 79.0 0.2 121 0.25 182 0.315 263 0.4 352 0.5 418 0.63 459 0.8 477 1 482 "
+          "1.25 484 1.6 494 2 531 2.5 631 3.15 804 4 967 5 1039 6.3 1054 8 1036 10 988 12.5 902 16 768 20 636 "
+          "25 513 31.5 405 40 314 50 246 63 186 80 132",
+    "Wd": "0.1 62.4 0.125 97.3 0.16 158 0.2 243 0.25 365 0.315 530 0.4 713 0.5 853 0.63 944 0.8 992 1 1011 "
+          "1.25 1008 1.6 968 2 890 2.5 776 3.15 642 4 512 5 409 6.3 323 8 253 10 212 12.5 161 16 125 20 100 "
+          "25 80.0 31.5 63.2 40 49.4 50 38.8 63 29.5 80 21.1",
+    "Wf": "0.02 24.2 0.025 37.7 0.0315 59.7 0.04 97.1 0.05 157 0.063 267 0.08 461 0.1 695 0.125 895 0.16 1006 "
+          "0.2 992 0.25 854 0.315 619 0.4 384 0.5 224 0.63 116 0.8 53.0 1 23.5 1.25 9.98 1.6 3.77 2 1.55 "
+          "2.5 0.64 3.15 0.25 4 0.097",
+    "Wc": "0.1 62.4 0.125 97.2 0.16 158 0.2 243 0.25 364 0.315 527 0.4 708 0.5 843 0.63 929 0.8 972 1 991 "
+          "1.25 1000 1.6 1007 2 1012 2.5 1017 3.15 1022 4 1024 5 1013 6.3 974 8 891 10 776 12.5 647 16 512 "
+          "20 409 25 325 31.5 256 40 199 50 156 63 118 80 84.4",
+    "We": "0.1 62.5 0.125 97.5 0.16 159 0.2 245 0.25 368 0.315 536 0.4 723 0.5 862 0.63 939 0.8 941 1 880 "
+          "1.25 772 1.6 632 2 512 2.5 409 3.15 323 4 253 5 202 6.3 160 8 125 10 100 12.5 80.1 16 62.5 20 50.0 "
+          "25 39.9 31.5 31.6 40 24.7 50 19.4 63 14.8 80 10.5",
+    "Wj": "0.1 31.0 0.125 48.3 0.16 78.5 0.2 120 0.25 181 0.315 262 0.4 351 0.5 417 0.63 458 0.8 478 1 484 "
+          "1.25 485 1.6 483 2 482 2.5 489 3.15 524 4 528 5 793 6.3 946 8 1017 10 1030 12.5 1026 16 1018 "
+          "20 1012 25 1007 31.5 1001 40 991 50 972 63 931 80 843",
+}
+TRANSCRIPTION_SLIPS = {("Wd", 10.0), ("Wj", 4.0)}
 
 
-def test_annex_a_weighting_vs_iso2631_table3():
-    """Tolerance: one unit of the table's last digit (1e-3; the table is 3 significant figures).
-    Measured max deviation: Wk 0.70e-3 (16 Hz: formula 0.7687, table 0.768), Wd 0.41e-3."""
-    wk = np.abs(weighting_response(np.array(TABLE3_F), "Wk"))
-    wd = np.abs(weighting_response(np.array(TABLE3_F[:len(TABLE3_WD)]), "Wd"))
-    dk, dd = np.abs(wk - TABLE3_WK), np.abs(wd - TABLE3_WD)
-    assert dk.max() < 1e-3 and dd.max() < 1e-3, (dk.max(), dd.max())
-    assert dk.max() < 0.75e-3 and dd.max() < 0.45e-3  # the measured values above still hold
+@pytest.mark.parametrize("weighting", sorted(TABLE_34))
+def test_annex_a_weighting_vs_iso2631_tables_3_and_4(weighting):
+    """|H| of the Annex A formulas at the nominal frequencies vs the tabulated factors; tolerance
+    one unit of the last printed digit. Measured worst (in those units): Wk 0.70 (16 Hz: 768.70 vs
+    768), Wd 0.42, Wf 0.48, Wc 0.47, We 0.47, Wj 0.50."""
+    items = TABLE_34[weighting].split()
+    worst = 0.0
+    for fs_, vs in zip(items[::2], items[1::2]):
+        f, v = float(fs_), float(vs)
+        unit = 10.0 ** -(len(vs.split(".")[1]) if "." in vs else 0)
+        dev = abs(1000.0 * abs(complex(weighting_response(f, weighting))) - v) / unit
+        if (weighting, f) in TRANSCRIPTION_SLIPS:
+            assert dev > 10, f"{weighting} {f} Hz is expected to be a slip of the transcription"
+            continue
+        worst = max(worst, dev)
+        assert dev <= 1.0, f"{weighting} {f} Hz: formula {1000 * abs(weighting_response(f, weighting)):.4f}, table {vs}"
+    print(f"{weighting}: worst deviation {worst:.2f} units of the last digit")
 
 
 # (3) r.m.s., running r.m.s. / MTVV, VDV, crest factor and a_v vs closed forms ---------------------

@@ -23,8 +23,9 @@ transformed back. Magnitude and phase are those of Annex A at every frequency be
 sampling rate. It is an offline method: a sample of the output depends (very weakly, through the
 band limitation at Nyquist) on later samples. ``method="bilinear"``: a causal cascade of
 second-order sections, each mapped by the bilinear transform pre-warped at its own corner
-frequency; measured magnitude error below 1 % up to fs/14 (about 70 Hz at fs = 1 kHz, 80 Hz needs
-fs >= 2 kHz) because of the warping of the 100 Hz band limit. Both assume the signal starts from
+frequency; the warping of the 100 Hz band limit leaves a magnitude error (measured on sines) below
+1 % up to 63 Hz at fs = 1 kHz (1.4 % at 80 Hz), up to 80 Hz at fs = 2 kHz (0.35 %), but only up to
+about 30 Hz at fs = 500 Hz. Both assume the signal starts from
 rest (zero before the first sample) and is sampled uniformly. Content above Nyquist is missing
 from the record and cannot be weighted: with outputs every 5 ms the weighting ends at 100 Hz.
 
@@ -194,7 +195,7 @@ def apply_weighting(acc, dt, weighting="Wk", *, method: str = "fft") -> np.ndarr
         See :data:`WEIGHTINGS`.
     method : {'fft', 'bilinear'}
         See the module notes: ``fft`` is exact below Nyquist, ``bilinear`` is causal and within
-        1 % of Annex A up to fs/14.
+        1 % of Annex A up to 63 Hz at fs = 1 kHz.
 
     Returns
     -------

@@ -177,8 +177,8 @@ def vehicle_safety(results, *, vehicles=None, liftoff_threshold: float = 0.5,
     Parameters
     ----------
     results : Results
-    vehicles : iterable of str, optional
-        Vehicle names (default: every vehicle with wheel contact channels).
+    vehicles : str or iterable of str, optional
+        Vehicle name(s) (default: every vehicle with wheel contact channels).
     liftoff_threshold : float
         [s] a side wheel line airborne continuously for longer than this flags overturning. The
         default 0.5 s is an engineering judgement, not a code value: far longer than the short hops

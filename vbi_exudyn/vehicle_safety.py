@@ -52,7 +52,8 @@ class VehicleSafety:
     static_load_source : str
         ``'meta'`` (``Results.meta['static_wheel_loads']``) or ``'first_sample'``.
     unloading_ratio : dict wheel -> float
-        max over time of (P_static - P(t)) / P_static [-]; 1 when the wheel lifts off.
+        max over time of (P_static - P(t)) / P_static [-]; 1 when the wheel lifts off (above 1
+        only if the recorded contact force goes tensile, which a unilateral contact should not do).
     max_unloading_ratio : float
         Largest of ``unloading_ratio`` [-].
     max_unloading_wheel : str

@@ -387,6 +387,15 @@ def test_bad_input_names_field_and_value():
         vehicle_safety(res, criterion="either")
     assert _field(e) == ("criterion", "either")
     with pytest.raises(SpecError) as e:
+        comfort(two_d, vehicle="c", k={"y": -1.0})
+    assert _field(e) == ("k[y]", -1.0)
+    with pytest.raises(SpecError) as e:
+        comfort(two_d, vehicle="c", weightings={"x": "Wq"})
+    assert _field(e) == ("weighting", "Wq")
+    with pytest.raises(SpecError) as e:
+        comfort(two_d, vehicle="c", t_start=4.5)
+    assert e.value.field == "t_start/t_end"
+    with pytest.raises(SpecError) as e:
         apply_weighting(np.zeros(100), 1e-3, "Wz")
     assert _field(e) == ("weighting", "Wz")
     with pytest.raises(SpecError) as e:

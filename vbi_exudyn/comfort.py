@@ -50,7 +50,7 @@ import numpy as np
 import scipy.fft as sfft
 import scipy.signal as ssig
 
-from .errors import SpecError, check_positive
+from .errors import SpecError, check_nonnegative, check_positive
 
 __all__ = [
     "WEIGHTINGS",
@@ -431,7 +431,7 @@ def comfort(results, *, vehicle: str, axes: Optional[Sequence[str]] = None,
     out = []
     for a in axes:
         name = f"vehicle/{vehicle}/body/{_CHANNEL[a]}"
-        kk = float(kmap[a])
+        kk = check_nonnegative(f"k[{a}]", kmap[a])
         aw = apply_weighting(results[name], dt, wmap[a], method=method)[sel]
         r = weighted_rms(aw, dt)
         pk = float(np.max(np.abs(aw)))

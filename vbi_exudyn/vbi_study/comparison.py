@@ -6,7 +6,8 @@ import numpy as np
 #: bridge metrics that get a ratio to the bridge-alone case
 BRIDGE_METRICS = ("pier_top_ux_rel_max", "pier_top_ax_max", "hinge_rotation_max", "ductility_max",
                   "residual_rotation_max", "bearing_ux_rel_max", "deck_ax_max", "deck_ay_max")
-VEHICLE_METRICS = ("vehicle_ay_max", "vehicle_ax_max", "min_wheel_load_ratio", "lift_off_time_max", "n_vehicles")
+VEHICLE_METRICS = ("vehicle_ay_max", "vehicle_ax_max", "min_wheel_load_ratio", "lift_off_time_max", "n_vehicles",
+                   "safety_max_unloading_ratio", "safety_max_line_liftoff", "comfort_a_v_max")
 
 
 def _absmax(res, pattern):
@@ -49,8 +50,15 @@ def metrics(res) -> dict:
         m["min_wheel_load_ratio"] = float(np.nanmin(ratios))
         m["lift_off_time_max"] = float(max(lift))
         m["lift_off_axles"] = int(sum(1 for x in lift if x > 0))
+        from ..comfort import comfort
+        from ..vehicle_safety import safety_summary, vehicle_safety
+
+        m.update({f"safety_{k}": v for k, v in safety_summary(vehicle_safety(res)).items()})
+        # ISO 2631-1 point vibration total value of the body centre (seat transfer not modelled)
+        m["comfort_a_v_max"] = float(max(comfort(res, vehicle=v).a_v for v in veh)) if res.time[-1] > 1.0 else np.nan
     else:
-        for k in ("vehicle_ay_max", "vehicle_ax_max", "min_wheel_load_ratio", "lift_off_time_max"):
+        for k in ("vehicle_ay_max", "vehicle_ax_max", "min_wheel_load_ratio", "lift_off_time_max",
+                  "safety_max_unloading_ratio", "safety_max_line_liftoff", "comfort_a_v_max"):
             m[k] = np.nan
         m["lift_off_axles"] = 0
     return m

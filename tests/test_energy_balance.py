@@ -109,11 +109,11 @@ def test_hinge_work_equals_numpy_reference(viaduct_alone):
 def test_viaduct_with_vehicles_energy_balance(case):
     """Parked / moving traffic (4 vehicles, 2 per lane), JRA L2 x2 horizontal + vertical (x1.5,
     baseline-corrected), 4 s at dt = 1 ms. Tyres lift off (parked: 631, moving: 770 airborne
-    wheel samples, 10 / 12 contact switches) and slide (15221 / 17718 sliding events, 163 / 186 kJ
-    dissipated); measured max |error| 4.2e-5 / 1.4e-5 of the peak input (11.4 / 11.8 MJ, most of
-    it raising the bridge against gravity) and 1.7e-4 / 5.5e-5 of the energy dissipated in hinges,
-    friction, damping and tyres. The error does not change with rho_inf (0.9 / 0.6 / 0.3: 476 /
-    472 / 452 J, parked)."""
+    wheel samples, 10 / 12 contact switches) and slide (2413 / 2742 sliding events, 163 / 186 kJ
+    dissipated); measured max |error| 3.9e-5 / 2.1e-5 of the peak input (11.4 / 11.8 MJ, most of
+    it raising the bridge against gravity) and 1.6e-4 / 8.2e-5 of the energy dissipated in hinges,
+    friction, damping and tyres. The error hardly changes with rho_inf (0.9 / 0.6 / 0.3: 441 /
+    437 / 418 J, parked)."""
     h, v = _records(4.0, vertical_scale=1.5)
     cfg = C.CaseConfig(elements_per_span=4, duration=4.0, dt=1e-3, max_per_lane=2)
     sc = _with_friction_bearing(C.build_case(case, record=h, cfg=cfg))
@@ -321,8 +321,8 @@ def test_tyre_and_suspension_terms_of_a_parked_quarter_car():
 @pytest.mark.slow
 def test_whole_real_record_with_moving_traffic():
     """Kobe 1995 Takatori EW (unscaled), 20 s window, moving traffic (3 per lane), 10 elements
-    per span, dt = 2 ms: P1 ductility 5.2, 28234 tyre sliding events; measured max |error| 1.6e-5
-    of the peak input (16.4 MJ; hinges 68 %, friction 18 %, damping 9 %). 25-35 s."""
+    per span, dt = 2 ms: P1 ductility 5.2, 2727 tyre sliding events; measured max |error| 1.7e-5
+    of the peak input (16.4 MJ; hinges 68 %, friction 18 %, damping 9 %). 15-35 s."""
     try:
         gm = C.record_suite("shared", names=["kobe_takatori_ew"])[0][1]
     except vx.SpecError as e:

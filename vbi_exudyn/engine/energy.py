@@ -215,6 +215,7 @@ class EnergyAccount:
         self.hinges = sub.hinges
         self.forces = model._forces
         self.deck = model._deck
+        self.q_ext = model._hooks.q_ext
         # mass matrix; rigid bodies whose centre of mass is off the node have M(theta): exact instead
         M = system_mass_matrix(mbs)
         self.rigid = []
@@ -380,7 +381,7 @@ class EnergyAccount:
         if self.time and float(t) == self.time[-1]:
             return  # one sample per time
         sd = self.mbs.systemData
-        q = np.append(sd.GetODE2Coordinates(), 0.0)
+        q = self.q_ext(mbs)  # shared with the other hooks of this callback: read only
         v = np.append(sd.GetODE2Coordinates_t(), 0.0)
         ae = np.asarray(sd.GetAECoordinates())
         cur = {"t": float(t), "q": q, "v": v}

@@ -381,7 +381,7 @@ class EnergyAccount:
         if self.time and float(t) == self.time[-1]:
             return  # one sample per time
         sd = self.mbs.systemData
-        q = self.q_ext(mbs)  # shared with the other hooks of this callback: read only
+        q = self.q_ext(mbs).copy()  # kept as the next step's start state: never share the buffer
         v = np.append(sd.GetODE2Coordinates_t(), 0.0)
         ae = np.asarray(sd.GetAECoordinates())
         cur = {"t": float(t), "q": q, "v": v}

@@ -300,7 +300,8 @@ def test_tyre_and_suspension_terms_of_a_parked_quarter_car():
     deck = vx.DeckSpec(spans=(20.0,), EI=5e11, EA=1e12, mass_per_length=10000.0, elements_per_span=4)
     v = default_record("vertical").trimmed(3.0, 7.1).baseline_corrected().scaled(0.5)
     sc = vx.Scenario(deck=deck, vehicles=(vx.VehiclePlacement(vehicle=car, position=10.0),), duration=4.0, dt=1e-3,
-                     excitation=vx.Excitation.uniform(vertical=v), outputs=vx.OutputSpec(energy=True, deck_points=(10.0,)))
+                     excitation=vx.Excitation.uniform(vertical=v),
+                     outputs=vx.OutputSpec(energy=True, deck_points=(10.0,)))
     r = vx.simulate(sc)
     _check_balance(r, tol=1e-6)
     assert r["vehicle/qc/axle1/lift_off"].sum() == 0
@@ -331,3 +332,29 @@ def test_whole_real_record_with_moving_traffic():
     r = vx.simulate(_with_friction_bearing(C.build_case("moving", record=gm, cfg=cfg)))
     _check_balance(r, tol=0.02)
     assert r.meta["hinges"]["P1"]["ductility"] > 2 and r.meta["energy"]["input_travel"] != 0
+
+
+def test_numerical_dissipation_of_generalized_alpha_is_measured():
+    """Undamped elastic viaduct (no structural damping, elastic hinges, fixed / movable
+    bearings), 2 s of the JRA L2 record (baseline-corrected) then 4 s of free vibration, dt = 2 ms:
+    the only loss left is the integrator's, so the balance error measures it. Measured max |error|
+    / peak input: rho_inf = 1 (trapezoidal, energy-conserving): 1.2e-7 (the quadrature);
+    0.9: 1.2e-6 (4.5e-6 at 4 ms, 2.9e-7 at 1 ms: O(dt^2)); 0.6: 2.5e-5. With the reference
+    damping (2-3 %) the structural dissipation is ~10 % of the input, i.e. 1e5 times larger."""
+    from vbi_exudyn.vbi_study import load_model
+
+    d = load_model("reference_viaduct").viaduct(elements_per_span=4)
+    def elastic(p):
+        return dataclasses.replace(p, damping_ratio=0.0, hinge=Elastic(k=p.hinge.k0))
+
+    sup = tuple(dataclasses.replace(s, pier=elastic(s.pier)) if s.pier is not None else s for s in d.supports)
+    d = dataclasses.replace(d, supports=sup, damping_ratio=0.0)
+    gm = C.record_suite("quick")[0][1].trimmed(0.0, 2.0).baseline_corrected().padded(after=6.0)
+    err = {}
+    for rho in (1.0, 0.9, 0.6):
+        sc = vx.Scenario(deck=d, duration=6.0, dt=2e-3, excitation=vx.Excitation.uniform(longitudinal=gm),
+                         outputs=vx.OutputSpec(energy=True), solver=vx.SolverSpec(spectral_radius=rho))
+        r = vx.simulate(sc)
+        assert r.meta["energy"]["damping"] == 0.0 and r.meta["energy"]["friction"] == 0.0
+        err[rho] = _check_balance(r, tol=1e-4)
+    assert err[1.0] < 3e-7 and err[1.0] < err[0.9] < 5e-6 and err[0.9] < err[0.6] < 1e-4, err

@@ -11,6 +11,8 @@ under a tip load (P^2 L^3 / (6 EI) and 1/2 P delta); Cable2D damping power again
 damping matrix (q_t^T D q_t); hinge work against the numpy hysteresis reference integral of
 M dtheta; friction work against the Coulomb path integral mu N |du|; bearing, suspension and
 tyre terms against numpy sums of spring energies and integral c v^2 dt from recorded channels.
+Generalized-alpha's numerical dissipation is measured on the undamped elastic viaduct in free
+vibration (1.2e-6 of the input at rho_inf = 0.9, dt = 2 ms).
 """
 import dataclasses
 import math

@@ -9,7 +9,7 @@ Run::
 
     vbi-exudyn study models/studies/traffic_vs_bridge_alone.py --out DIR [--quick]
     python models/studies/traffic_vs_bridge_alone.py --out DIR [--quick] [--suites shared,fema_far_field]
-        [--limit N] [--workers N] [--resume]
+        [--limit N] [--workers N] [--resume] [--layout elastomeric]
 
 Writes ``DIR/report.md`` with tables and PNG figures, ``DIR/table.csv``, ``DIR/modal.json`` and
 one JSON + NPZ per run in ``DIR/runs/`` (``--resume`` skips runs already there).
@@ -246,9 +246,11 @@ def main(argv=None) -> int:
     ap.add_argument("--limit", type=int, default=None, help="records per suite")
     ap.add_argument("--cases", default=None)
     ap.add_argument("--record", default=None, help="comma list of record names")
+    ap.add_argument("--layout", default=None, help="bearing layout of models/reference_viaduct.py "
+                                                   "(fixed_movable or elastomeric)")
     a = ap.parse_args(argv)
-    ov = {k: v for k, v in (("suites", a.suites), ("limit", a.limit), ("cases", a.cases), ("record", a.record))
-          if v is not None}
+    ov = {k: v for k, v in (("suites", a.suites), ("limit", a.limit), ("cases", a.cases), ("record", a.record),
+                            ("layout", a.layout)) if v is not None}
     try:
         run_study(a.out, workers=a.workers, resume=a.resume, quick=a.quick, **ov)
     except SpecError as e:

@@ -199,13 +199,27 @@ def findings(df, mi, recs, duration: float = 20.0) -> list:
             rs = response_spectrum(C.prepare_record(gm, duration),
                                    [b1["T_s"], c1["T_s"]], 0.05)
             ratios.append(rs.psa[1] / rs.psa[0])
+        sd = np.array(ratios) * (c1["T_s"] / b1["T_s"]) ** 2
+        am = df[df["case"] == "added_mass"].set_index("record")
+        col = "pier_top_ux_rel_max/alone"
+        if col in am and len(am):
+            y = np.array([am[col].get(n, np.nan) for n, _ in recs], dtype=float)
+            ok = np.isfinite(y)
+            if ok.sum() >= 3:
+                r = float(np.corrcoef(sd[ok], y[ok])[0, 1])
+                notes.append(f"Elastic spectral-displacement ratio Sd(T_coupled)/Sd(T_alone) = PSa ratio × "
+                             f"(T_c/T_a)²: mean {np.mean(sd):.3f} (range {np.min(sd):.3f}–{np.max(sd):.3f}); "
+                             f"its correlation with the added-mass pier-top displacement ratio over the records "
+                             f"is {r:.2f}: the elastic period shift accounts for only part of the "
+                             "record-to-record variation; the rest comes from the inelastic response (yielding "
+                             "lengthens the effective period further, where the records' spectra differ).")
         notes.append("PSa(T_coupled)/PSa(T_alone) of the records: " + ", ".join(
             f"{n} {r:.3f}" for (n, _), r in zip(recs, ratios)) + " — the elastic-spectrum change the period shift "
             "alone would cause (the hinges yield, so the actual change also depends on the inelastic response).")
     notes.append("At the deck ends a wheel keeps its spatial position (its material coordinate shifts by the "
                  "joint's relative displacement), and the longitudinal tyre force is limited to the tyre friction "
                  "times the wheel load, so vehicle longitudinal accelerations stay below about mu g plus the "
-                 "vertical coupling; runs stored before these engine changes must be re-run (no --resume).")
+                 "vertical coupling.")
     notes.append("Model limits: 2D (all lanes on one girder line); longitudinal tyre coupling is a spring-damper "
                  "per axle that slides at the tyre friction limit; ground motion longitudinal only; "
                  "dt = 2 ms (the README quotes up to a few % of PGA integrator noise in support accelerations at "

@@ -72,9 +72,13 @@ class CompiledModel:
         Wheels in contact are coupled to the deck through their tyre springs;
         constraints are handled by Exudyn's null-space projection. Zero
         frequencies (free rigid-body motions) are dropped. Each mode is
-        classified by where its displacement lives: ``'deck_vertical'``,
-        ``'deck_axial'``, ``'vehicle_vertical'`` or ``'vehicle_longitudinal'``.
+        classified by where its kinetic energy lives (mass-weighted shares
+        v_I·(M v)_I of the deck and vehicle coordinate groups; piers are not a
+        group): ``'deck_vertical'``, ``'deck_axial'``, ``'vehicle_vertical'`` or
+        ``'vehicle_longitudinal'``.
         """
+        from .energy import system_mass_matrix
+
         vals, vecs = self._mbs.ComputeODE2Eigenvalues(computeComplexEigenvalues=False, useAbsoluteValues=True,
                                                       convert2Frequencies=True)
         vals = np.asarray(vals, dtype=float)
@@ -84,9 +88,10 @@ class CompiledModel:
         order = np.argsort(vals)
         keep = [i for i in order if vals[i] > 1e-6][:n]
         groups = self._coordinate_groups()
+        M = system_mass_matrix(self._mbs)
         kinds, shares = [], []
         for i in keep:
-            v = vecs[:, i] ** 2
+            v = vecs[:, i] * (M @ vecs[:, i])
             tot = {k: float(v[idx].sum()) for k, idx in groups.items()}
             s = sum(tot.values()) or 1.0
             share = {k: val / s for k, val in tot.items()}
@@ -101,7 +106,7 @@ class CompiledModel:
         ``deck/ux`` and ``deck/uy`` (k, n) at the deck nodes, ``pier/<name>/top/ux`` (n,), and for
         every vehicle ``vehicle/<name>/body/{ux,uy}`` (n,) (and ``pitch`` for a rigid body),
         ``vehicle/<name>/axle<i>/x`` (n,) (contact position) and ``.../deck_uy`` (n,) (the deck
-        under the axle), and ``shares`` (per mode: fraction of the squared mode vector in the deck,
+        under the axle), and ``shares`` (per mode: fraction of the modal kinetic energy in the deck,
         vehicle vertical and longitudinal coordinates). Each mode is scaled to a unit largest component.
         """
         m = self.modes(n)
@@ -142,7 +147,7 @@ class CompiledModel:
                 vy.append(g[1])
                 if bv.rigid and nd == bv.body_node:
                     vy.append(g[2])  # pitch counts as vertical vehicle motion
-        return {"deck_vertical": np.concatenate([base + 1]), "deck_axial": base + 0,
+        return {"deck_vertical": np.concatenate([base + 1, base + 3]), "deck_axial": np.concatenate([base + 0, base + 2]),
                 "vehicle_vertical": np.array(vy, dtype=int), "vehicle_longitudinal": np.array(vx, dtype=int)}
 
     def run(self, *, progress: bool = False) -> Results:

@@ -75,7 +75,7 @@ def modal_comparison(bridge_scenario: vx.Scenario, coupled_scenario: vx.Scenario
         sh = c["shares"][j]
         row = {"mode": j + 1, "f_hz": float(f), "T_s": 1.0 / float(f), "kind": k,
                "bridge_mode": i + 1, "mac": macs[i], "bridge_f_hz": bridge[i]["f_hz"],
-               "deck_share": float(sh.get("deck_vertical", 0.0) + sh.get("deck_axial", 0.0))}
+               "deck_share": float(sh.get("deck_vertical", 0.0) + sh.get("deck_axial", 0.0))}  # kinetic-energy share
         row.update(classify(c, j, vehicles))
         coupled.append(row)
     return {"bridge": bridge, "coupled": coupled}
@@ -83,8 +83,9 @@ def modal_comparison(bridge_scenario: vx.Scenario, coupled_scenario: vx.Scenario
 
 def bridge_dominated(coupled: list, mac_min: float = 0.8, deck_share_min: float = 0.5) -> list:
     """Coupled modes whose deck shape matches a bridge mode (MAC >= mac_min) and that live mostly in
-    the deck (deck_share >= deck_share_min), lowest per bridge mode. The deck-share criterion keeps
-    vehicle bounce modes, whose small deck motion can have a bridge-like shape, out of the table."""
+    the deck (kinetic-energy share deck_share >= deck_share_min), lowest per bridge mode. The
+    deck-share criterion keeps vehicle bounce modes, whose small deck motion can have a
+    bridge-like shape, out of the table."""
     best = {}
     for r in coupled:
         k = r["bridge_mode"]

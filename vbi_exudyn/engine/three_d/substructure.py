@@ -1,0 +1,698 @@
+"""3D piers with biaxial base hinges and 3D bearings.
+
+A rigid pier is a ``NodeRigidBodyRxyz`` at its base with an ``ObjectRigidBody``
+(column plus cap; ``inertia`` is about the node, i.e. the base). The base
+translations are tied to the 3-coordinate moving ground node, the yaw is
+fixed, and the two base rotations (Tait-Bryan angles about x and z, which for
+small rotations are the rotations about the global axes) carry the hinges:
+
+* uncoupled laws: one ``CoordinateSpringDamper`` per direction through the 2D
+  :func:`vbi_exudyn.engine.hinge.add_hinges` (trial moment from the committed
+  state, vectorised commit once per converged step);
+* a coupled :class:`~vbi_exudyn.hysteresis.biaxial.CircularBilinear` hinge: one
+  ``ObjectGenericODE2`` on the pier node whose force user function returns both
+  moments (so the numerical Jacobian sees the coupling), committed in PostStep.
+
+A bearing connects a *support point* (a point of the pier body at the bearing's
+plan position and the cap level, or a seat node tied to the ground node for an
+abutment) to the deck marker: an ``ObjectJointSpherical`` on the constrained
+axes, and an ``ObjectConnectorCartesianSpringDamper`` for elastic directions
+and for friction (a Python force user function: elastic-plastic return mapping
+on the circle |V| <= mu N, with mu N from the last converged step and the slip
+committed once per converged step).
+
+Sign conventions of the bearing channels: ``*_rel`` = deck minus support point;
+``shear_x``/``shear_z`` = the connector force, positive when it pulls the deck
+back towards -x/-z (the force on the deck is minus the shear); ``normal_force``
+is compression positive.
+"""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .._exu import eii, exu
+from ..hinge import HingeSet, add_hinges
+from ..hooks import StepHooks
+from ...errors import SpecError
+from ...hysteresis import biaxial as hbx
+from ...specs.three_d_substructure import Pier3DSpec, Support3DSpec
+
+_OV = exu.OutputVariableType
+_counter = itertools.count()
+
+__all__ = ["BearingSite", "build_substructure_3d", "BuiltSubstructure3D", "run_test_rig", "RigResult"]
+
+
+@dataclass(frozen=True)
+class BearingSite:
+    """One bearing the deck builder asks for.
+
+    Parameters
+    ----------
+    name : str
+        Unique bearing name (channels ``bearing/<name>/...``).
+    support : Support3DSpec
+    x, z : float
+        Plan position [m].
+    deck_marker : int
+        Exudyn position marker on the deck at the bearing point; its reference
+        position must be (x, deck_level, z).
+    pier : str, optional
+        Pier the bearing sits on; ``None``: an abutment on the ground.
+    """
+
+    name: str
+    support: Support3DSpec
+    x: float
+    z: float
+    deck_marker: int
+    pier: Optional[str] = None
+
+
+def _add(mbs, cls, **kw):
+    vcls = getattr(eii, "V" + cls.__name__, None)
+    if vcls is not None:
+        kw.setdefault("visualization", vcls(show=False))
+    return int(mbs.AddObject(cls(**kw)))
+
+
+def _node(mbs, cls, **kw):
+    vcls = getattr(eii, "V" + cls.__name__, None)
+    if vcls is not None:
+        kw.setdefault("visualization", vcls(show=False))
+    return int(mbs.AddNode(cls(**kw)))
+
+
+def _cm(mbs, node, c):
+    return int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=node, coordinate=c)))
+
+
+@dataclass
+class _Pier:
+    name: str
+    spec: Pier3DSpec
+    x: float
+    node: int
+    body: int
+    ground_node: int
+    top_local: Tuple[float, float, float]
+    hinge_names: Dict[str, str] = field(default_factory=dict)  # 'hinge_x' -> HingeSet name
+    biaxial: Optional["_BiaxialHinge"] = None
+    ltg: np.ndarray = None      # global ODE2 indices of the node's 6 coordinates
+    ground_ltg: np.ndarray = None
+
+
+@dataclass
+class _Bearing:
+    site: BearingSite
+    support_marker: int
+    joint: int = -1             # ObjectJointSpherical (-1: none)
+    axes: Tuple[int, int, int] = (0, 0, 0)
+    spring: int = -1            # CartesianSpringDamper (always present: relative motion read-out)
+    friction_index: int = -1
+    ae: np.ndarray = None
+
+
+class _BiaxialHinge:
+    """Coupled circular-yield hinge on the two base rotations of one rigid pier."""
+
+    def __init__(self, mbs, law: hbx.CircularBilinear, node: int):
+        self.law = law
+        self.state = hbx.biaxial_initial(law, 1)
+        self._rows = [0.0] * 6  # committed theta_x, theta_z, r_x, r_z and the constants below
+        ke, kb, R = (1.0 - law.b) * law.k0, law.b * law.k0, (1.0 - law.b) * law.My
+        rows = self._rows
+
+        def force(mbs_, t, itemNumber, q, q_t):
+            thx, thz = q[3], q[5]
+            rx = rows[2] + ke * (thx - rows[0])
+            rz = rows[3] + ke * (thz - rows[1])
+            nr = (rx * rx + rz * rz) ** 0.5
+            if nr > R:
+                rx, rz = rx * R / nr, rz * R / nr
+            # generalized forces are on the right-hand side: the hinge moment acts against theta
+            return [0.0, 0.0, 0.0, -(kb * thx + rx), 0.0, -(kb * thz + rz)]
+
+        self._uf = force
+        self.obj = _add(mbs, eii.ObjectGenericODE2, nodeNumbers=[node], massMatrix=exu.MatrixContainer(np.zeros((6, 6))),
+                        forceUserFunction=force)
+        self._t: List[float] = []
+        self._rec: List[np.ndarray] = []
+        self._record(0.0)
+
+    def commit(self, theta_xz: np.ndarray, t: float):
+        self.state = hbx.biaxial_commit(self.state, theta_xz.reshape(1, 2))
+        self._rows[0], self._rows[1] = (float(v) for v in self.state.theta[0])
+        self._rows[2], self._rows[3] = (float(v) for v in self.state.r[0])
+        self._record(t)
+
+    def _record(self, t):
+        s = self.state
+        r = np.array([s.theta[0], s.moment[0], hbx.biaxial_plastic_rotation(s)[0],
+                      np.full(2, hbx.biaxial_dissipated_energy(s)[0])])  # (4, 2): rows x quantities, cols x, z
+        if self._t and float(t) == self._t[-1]:
+            self._t.pop()
+            self._rec.pop()
+        self._t.append(float(t))
+        self._rec.append(r)
+
+    def history(self) -> np.ndarray:
+        return np.asarray(self._rec)  # (nt, 4, 2)
+
+
+class BuiltSubstructure3D:
+    """Handles of the built 3D piers and bearings (engine-internal indices stay here).
+
+    Call :meth:`bind` once after ``mbs.Assemble()`` (the first hook call does it
+    otherwise), optionally :meth:`after_static` after a static gravity stage,
+    then record with :meth:`channels_at_step` from a PostStep hook registered
+    *after* :func:`build_substructure_3d` (so hinge and friction states are
+    already committed for the step).
+    """
+
+    def __init__(self, mbs, piers: List[_Pier], bearings: List[_Bearing], hinges: Optional[HingeSet]):
+        self._mbs = mbs
+        self.piers = piers
+        self.bearings = bearings
+        self.hinges = hinges
+        self._bound = False
+        fr = [b for b in bearings if b.site.support.kind == "friction"]
+        self._friction = fr
+        self._fr_rows = np.array([bearings.index(b) for b in fr], dtype=int)
+        self.friction_state = hbx.friction_initial(len(fr))
+        self._mu = np.array([b.site.support.mu for b in fr])
+        self._k = np.array([b.site.support.k_stick for b in fr])
+        # read by the friction user functions: committed slip (x, z) and slip limit mu N, per bearing
+        self._slip = [[0.0, 0.0] for _ in fr]
+        self._limit = [1e300] * len(fr)  # stick until a converged dynamic normal force is known
+        self._steps = 0  # converged dynamic steps (the PostStep call at the initial time does not count)
+        self._t_last = None
+        n = len(bearings)
+        self.unseated = np.zeros(n, dtype=bool)
+        self._max_rel = np.zeros((n, 2))
+        self._max_slip = np.zeros(len(fr))
+
+    # ------------------------------------------------------------------ names
+    @property
+    def pier_names(self) -> List[str]:
+        return [p.name for p in self.piers]
+
+    @property
+    def bearing_names(self) -> List[str]:
+        return [b.site.name for b in self.bearings]
+
+    def channel_units(self) -> Dict[str, str]:
+        """Unit of every channel :meth:`channels_at_step` returns."""
+        u = {}
+        for p in self.piers:
+            k = f"pier/{p.name}/top"
+            for q in ("ux", "uz", "ux_rel", "uz_rel", "uy"):
+                u[f"{k}/{q}"] = "m"
+            u[f"{k}/ax"] = u[f"{k}/az"] = "m/s2"
+            for d in self._hinge_dirs(p):
+                hk = f"pier/{p.name}/{d}"
+                u.update({f"{hk}/rotation": "rad", f"{hk}/moment": "N m", f"{hk}/plastic_rotation": "rad",
+                          f"{hk}/dissipated_energy": "J"})
+        for b in self.bearings:
+            k = f"bearing/{b.site.name}"
+            u.update({f"{k}/ux_rel": "m", f"{k}/uz_rel": "m", f"{k}/uy_rel": "m", f"{k}/normal_force": "N",
+                      f"{k}/shear_x": "N", f"{k}/shear_z": "N", f"{k}/unseated": "1"})
+        return u
+
+    @staticmethod
+    def _hinge_dirs(p: _Pier) -> List[str]:
+        if p.biaxial is not None:
+            return ["hinge_x", "hinge_z"]
+        return [d for d in ("hinge_x", "hinge_z") if d in p.hinge_names]
+
+    # ------------------------------------------------------------------ binding
+    def bind(self, mbs=None) -> None:
+        """Global coordinate and multiplier indices (needs an assembled system)."""
+        mbs = mbs or self._mbs
+        sd = mbs.systemData
+        for p in self.piers:
+            p.ltg = np.asarray(list(sd.GetNodeLTGODE2(p.node)), dtype=int)
+            g = list(sd.GetNodeLTGODE2(p.ground_node))
+            p.ground_ltg = np.asarray(g, dtype=int) if g else None
+        for b in self.bearings:
+            b.ae = np.asarray(list(sd.GetObjectLTGAE(b.joint)), dtype=int) if b.joint >= 0 else None
+            # the deck marker must sit on the support point, or the joint would pull it there
+            ps = np.asarray(mbs.GetMarkerOutput(b.support_marker, _OV.Position, exu.ConfigurationType.Reference))
+            pd = np.asarray(mbs.GetMarkerOutput(b.site.deck_marker, _OV.Position, exu.ConfigurationType.Reference))
+            if np.max(np.abs(ps - pd)) > 1e-6:
+                raise SpecError(f"bearing[{b.site.name}].deck_marker", pd.tolist(),
+                                f"reference position differs from the bearing point {ps.tolist()}")
+        self._bound = True
+
+    def _ensure_bound(self, mbs):
+        if not self._bound:
+            self.bind(mbs)
+
+    # ------------------------------------------------------------------ forces
+    def _rel(self, mbs):
+        d = np.array([mbs.GetObjectOutput(b.spring, _OV.Displacement) for b in self.bearings], dtype=float)
+        v = np.array([mbs.GetObjectOutput(b.spring, _OV.Velocity) for b in self.bearings], dtype=float)
+        return d.reshape(-1, 3), v.reshape(-1, 3)
+
+    def _forces(self, mbs, rel=None):
+        """(shear (n, 2) x/z, normal (n,)) in the channel conventions, from the current state."""
+        d, v = rel if rel is not None else self._rel(mbs)
+        ae = np.asarray(mbs.systemData.GetAECoordinates())
+        n = len(self.bearings)
+        shear = np.zeros((n, 2))
+        normal = np.zeros(n)
+        ifr = [b.friction_index for b in self._friction]
+        Vf = (hbx.friction_force(self.friction_state, d[ifr][:, [0, 2]], self._k, np.array(self._limit))
+              if self._friction else None)
+        for i, b in enumerate(self.bearings):
+            s = b.site.support
+            lam = ae[b.ae] if b.ae is not None else np.zeros(3)
+            # dynamic multipliers equal minus the force on the deck (measured; static ones have the other sign)
+            normal[i] = -lam[1] if b.axes[1] else -(s.ky * d[i, 1] + s.cy * v[i, 1])
+            for c, (kk, cc) in zip((0, 1), ((s.kx, s.cx), (s.kz, s.cz))):
+                ax = 2 * c
+                if b.axes[ax]:
+                    shear[i, c] = lam[ax]
+                elif s.kind == "elastomeric":
+                    shear[i, c] = kk * d[i, ax] + cc * v[i, ax]
+            if b.friction_index >= 0:
+                shear[i] = Vf[b.friction_index]
+        return shear, normal
+
+    def normal_forces(self, mbs=None) -> np.ndarray:
+        """Compression-positive normal force [N] of every bearing (current state)."""
+        mbs = mbs or self._mbs
+        self._ensure_bound(mbs)
+        return self._forces(mbs)[1]
+
+    # ------------------------------------------------------------------ hooks
+    def after_static(self, mbs=None) -> None:
+        """Slip limits mu N from a converged static gravity stage (its multipliers have the opposite sign)."""
+        mbs = mbs or self._mbs
+        self._ensure_bound(mbs)
+        if not self._friction:
+            return
+        _, N = self._forces(mbs)
+        N_static = np.array([-N[i] if b.axes[1] else N[i] for i, b in enumerate(self.bearings)])
+        self._set_limits(N_static)
+
+    def _set_limits(self, N):
+        self._limit[:] = list(self._mu * np.maximum(np.asarray(N)[self._fr_rows], 0.0))
+
+    def _pre_step(self, mbs, t):
+        self._ensure_bound(mbs)
+        # before the first converged dynamic step the multipliers are the static ones (or none)
+        if self._friction and self._steps > 0:
+            self._set_limits(self._forces(mbs)[1])
+
+    def _post_step(self, mbs, t):
+        self._ensure_bound(mbs)
+        if self._t_last is not None and t > self._t_last:
+            self._steps += 1
+        self._t_last = t
+        d, _ = self._rel(mbs)
+        if self._friction:
+            ifr = [b.friction_index for b in self._friction]
+            self.friction_state = hbx.friction_commit(self.friction_state, d[ifr][:, [0, 2]], self._k,
+                                                      np.array(self._limit))
+            for j, s in enumerate(self.friction_state.slip):
+                self._slip[j][0], self._slip[j][1] = float(s[0]), float(s[1])
+            self._max_slip = np.maximum(self._max_slip, np.hypot(*self.friction_state.slip.T))
+        if self.piers:
+            q = np.asarray(mbs.systemData.GetODE2Coordinates())
+            for p in self.piers:
+                if p.biaxial is not None:
+                    p.biaxial.commit(q[p.ltg[[3, 5]]], t)
+        hr = d[:, [0, 2]]
+        self._max_rel = np.maximum(self._max_rel, np.abs(hr))
+        seat = np.array([[b.site.support.seat_length or np.inf, b.site.support.seat_width or np.inf]
+                         for b in self.bearings]).reshape(-1, 2)
+        self.unseated |= np.any(np.abs(hr) > seat, axis=1)
+
+    # ------------------------------------------------------------------ channels
+    def channels_at_step(self, q=None, v=None, a=None) -> Dict[str, float]:
+        """All pier, hinge and bearing channels of the current (converged) state.
+
+        ``q, v, a`` are accepted for the recorder interface; the values are read
+        from the system's current state, which is the one they describe.
+        """
+        mbs = self._mbs
+        self._ensure_bound(mbs)
+        out: Dict[str, float] = {}
+        qs = np.asarray(mbs.systemData.GetODE2Coordinates())
+        for p in self.piers:
+            k = f"pier/{p.name}/top"
+            u = mbs.GetObjectOutputBody(p.body, _OV.Displacement, localPosition=list(p.top_local))
+            acc = mbs.GetObjectOutputBody(p.body, _OV.Acceleration, localPosition=list(p.top_local))
+            ug = qs[p.ground_ltg] if p.ground_ltg is not None else np.zeros(3)
+            out[f"{k}/ux"], out[f"{k}/uy"], out[f"{k}/uz"] = float(u[0]), float(u[1]), float(u[2])
+            out[f"{k}/ux_rel"], out[f"{k}/uz_rel"] = float(u[0] - ug[0]), float(u[2] - ug[2])
+            out[f"{k}/ax"], out[f"{k}/az"] = float(acc[0]), float(acc[2])
+            for d, (th, m, tp, e) in self._hinge_now(p).items():
+                hk = f"pier/{p.name}/{d}"
+                out[f"{hk}/rotation"], out[f"{hk}/moment"] = th, m
+                out[f"{hk}/plastic_rotation"], out[f"{hk}/dissipated_energy"] = tp, e
+        if self.bearings:
+            rel = self._rel(mbs)
+            shear, normal = self._forces(mbs, rel)
+            d = rel[0]
+            for i, b in enumerate(self.bearings):
+                k = f"bearing/{b.site.name}"
+                out[f"{k}/ux_rel"], out[f"{k}/uy_rel"], out[f"{k}/uz_rel"] = float(d[i, 0]), float(d[i, 1]), float(d[i, 2])
+                out[f"{k}/normal_force"] = float(normal[i])
+                out[f"{k}/shear_x"], out[f"{k}/shear_z"] = float(shear[i, 0]), float(shear[i, 1])
+                out[f"{k}/unseated"] = float(self.unseated[i])
+        return out
+
+    def _hinge_now(self, p: _Pier) -> Dict[str, Tuple[float, float, float, float]]:
+        res = {}
+        if p.biaxial is not None:
+            r = p.biaxial.history()[-1]
+            for c, d in enumerate(("hinge_x", "hinge_z")):
+                res[d] = tuple(float(r[k, c]) for k in range(4))
+            return res
+        hs = self.hinges
+        for d, hn in p.hinge_names.items():
+            r = hs._rec[-1][:, hs.index(hn)]
+            res[d] = tuple(float(x) for x in r)
+        return res
+
+    # ------------------------------------------------------------------ summary
+    def meta(self) -> dict:
+        """Hinge ductility, residual rotation, yield rotation and dissipated energy per pier and direction;
+        bearings that unseated; peak relative displacement and friction slip per bearing."""
+        hinges = {}
+        for p in self.piers:
+            dd = {}
+            if p.biaxial is not None:
+                h = p.biaxial.history()
+                ty = p.biaxial.law.theta_y
+                for c, d in enumerate(("hinge_x", "hinge_z")):
+                    dd[d] = {"ductility": float(np.max(np.abs(h[:, 0, c])) / ty),
+                             "residual_rotation": float(h[-1, 2, c]), "yield_rotation": ty,
+                             "dissipated_energy": float(h[-1, 3, c])}
+                dd["resultant_ductility"] = float(np.max(np.hypot(h[:, 0, 0], h[:, 0, 1])) / ty)
+            else:
+                hs = self.hinges
+                for d, hn in p.hinge_names.items():
+                    law = hs.laws[hs.index(hn)]
+                    dd[d] = {"ductility": hs.ductility(hn), "residual_rotation": float(hs.plastic_rotation(hn)[-1]),
+                             "yield_rotation": float(law.theta_y),
+                             "dissipated_energy": float(hs.dissipated_energy(hn)[-1])}
+            hinges[p.name] = dd
+        fr = {}
+        for j, b in enumerate(self._friction):
+            fr[b.site.name] = {"max_slip": float(self._max_slip[j]), "residual_slip": self.friction_state.slip[j].tolist(),
+                               "dissipated_energy": float(self.friction_state.work[j])}
+        return {"hinges": hinges,
+                "unseated_bearings": [b.site.name for b, u in zip(self.bearings, self.unseated) if u],
+                "bearing_peaks": {b.site.name: {"ux_rel": float(self._max_rel[i, 0]), "uz_rel": float(self._max_rel[i, 1])}
+                                  for i, b in enumerate(self.bearings)},
+                "friction": fr}
+
+
+# ---------------------------------------------------------------------------- builders
+def _build_rigid_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int, fixed_marker: int,
+                      deck_level: float, gravity: float) -> Tuple[_Pier, list]:
+    H = p.height
+    node = _node(mbs, eii.NodeRigidBodyRxyz, referenceCoordinates=[float(x), float(deck_level - H), 0.0, 0.0, 0.0, 0.0])
+    m = p.mass
+    y_com = (p.column_mass * H / 2.0 + p.cap_mass * H) / m
+    jx, jy, jz = p.base_inertia()
+    # inertia about the node (the base point), as ObjectRigidBody expects; keep yaw regular when it is 0
+    jy = max(jy, 1e-6 * (jx + jz))
+    body = _add(mbs, eii.ObjectRigidBody, nodeNumber=node, mass=m, inertia=[jx, jy, jz, 0.0, 0.0, 0.0],
+                centerOfMass=[0.0, y_com, 0.0])
+    if gravity > 0:
+        mm = mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=body))
+        mbs.AddLoad(eii.LoadMassProportional(markerNumber=mm, loadVector=[0.0, -gravity, 0.0]))
+    nm = [_cm(mbs, node, c) for c in range(6)]
+    for c in range(3):  # the base moves with its ground node
+        _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[_cm(mbs, ground_node, c), nm[c]])
+    _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, nm[4]])  # no yaw
+    pier = _Pier(name=name, spec=p, x=float(x), node=node, body=body, ground_node=ground_node,
+                 top_local=(0.0, float(H), 0.0))
+    hinge_rows = []
+    if p.biaxial_hinge is not None:
+        pier.biaxial = _BiaxialHinge(mbs, p.biaxial_hinge, node)
+    else:
+        for d, law, c in (("hinge_x", p.hinge_x, 3), ("hinge_z", p.hinge_z, 5)):
+            if law is None:
+                _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, nm[c]])
+            else:
+                hn = f"{name}/{d}"
+                pier.hinge_names[d] = hn
+                hinge_rows.append((law, (fixed_marker, nm[c]), hn))
+    return pier, hinge_rows
+
+
+def _seat_node(mbs, ground_node: int, pos) -> int:
+    """A point tied to the ground node's displacement at the bearing position (abutment seat)."""
+    n = _node(mbs, eii.NodePoint, referenceCoordinates=[float(c) for c in pos])
+    # the mass only keeps the node's mass matrix regular; the node follows the ground
+    _add(mbs, eii.ObjectMassPoint, nodeNumber=n, mass=1.0)
+    for c in range(3):
+        _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[_cm(mbs, ground_node, c), _cm(mbs, n, c)])
+    return int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=n)))
+
+
+def _build_bearing(mbs, site: BearingSite, support_marker: int, friction_index: int, sub_ref) -> _Bearing:
+    s = site.support
+    cx, cz = s.horizontal_constrained()
+    axes = (int(cx), int(s.vertical_rigid), int(cz))
+    b = _Bearing(site=site, support_marker=support_marker, axes=axes, friction_index=friction_index)
+    mk = [support_marker, int(site.deck_marker)]
+    if any(axes):
+        b.joint = _add(mbs, eii.ObjectJointSpherical, markerNumbers=mk, constrainedAxes=list(axes))
+    ky = 0.0 if s.vertical_rigid else s.ky
+    cy = 0.0 if s.vertical_rigid else s.cy
+    if s.kind == "elastomeric":
+        k, c = [s.kx, ky, s.kz], [s.cx, cy, s.cz]
+    else:
+        k, c = [0.0, ky, 0.0], [0.0, cy, 0.0]
+    if s.kind == "friction":
+        k = [s.k_stick, ky, s.k_stick]
+        c = [0.0, cy, 0.0]
+    b.spring = _add(mbs, eii.ObjectConnectorCartesianSpringDamper, markerNumbers=mk, stiffness=k, damping=c)
+    if s.kind == "friction":
+        mbs.SetObjectParameter(b.spring, "springForceUserFunction", _friction_uf(sub_ref, friction_index, s, ky, cy))
+    return b
+
+
+def _friction_uf(sub_ref, j: int, s: Support3DSpec, ky: float, cy: float):
+    k = float(s.k_stick)
+
+    def friction_force(mbs, t, itemNumber, u, v, stiffness, damping, offset):
+        sub = sub_ref[0]
+        sl = sub._slip[j]
+        lim = sub._limit[j]
+        fx = k * (u[0] - sl[0])  # trial force from the committed slip only
+        fz = k * (u[2] - sl[1])
+        nf = (fx * fx + fz * fz) ** 0.5
+        if nf > lim:
+            fx, fz = fx * lim / nf, fz * lim / nf
+        return [fx, ky * u[1] + cy * v[1], fz]
+
+    return friction_force
+
+
+def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[str, Tuple[Pier3DSpec, float]],
+                          ground_node_of: Callable[[str], int], deck_level: float, hooks: StepHooks,
+                          gravity: float) -> BuiltSubstructure3D:
+    """Build piers, pier caps, base hinges and bearing connectors in ``mbs`` (not yet assembled).
+
+    Parameters
+    ----------
+    mbs : exudyn MainSystem
+    sites : sequence of BearingSite
+        Bearings with their deck markers (built by the deck builder).
+    piers : mapping name -> (Pier3DSpec, x)
+        Piers at plan position (x, z = 0); the cap is at ``deck_level``.
+    ground_node_of : callable
+        Site or pier name -> node index of its 3-coordinate ground node
+        (``NodePoint`` prescribed by the ground driver, or a ground node).
+    deck_level : float
+        y of the bearing points [m].
+    hooks : StepHooks
+        Hinge/friction commits and the friction limit update are appended here.
+    gravity : float
+        [m/s^2]; piers carry their own weight, the deck's weight is the deck builder's.
+
+    Returns
+    -------
+    BuiltSubstructure3D
+    """
+    names = [s.name for s in sites]
+    for i, s in enumerate(sites):
+        if not isinstance(s, BearingSite):
+            raise SpecError(f"sites[{i}]", s, "must be a BearingSite")
+        if not isinstance(s.support, Support3DSpec):
+            raise SpecError(f"sites[{i}].support", s.support, "must be a Support3DSpec")
+        if names.count(s.name) > 1 or "/" in s.name or not s.name:
+            raise SpecError(f"sites[{i}].name", s.name, "bearing names must be unique, non-empty and contain no '/'")
+        if s.pier is not None and s.pier not in piers:
+            raise SpecError(f"sites[{i}].pier", s.pier, f"no such pier; piers: {sorted(piers)}")
+    for pn, val in piers.items():
+        if "/" in pn or not pn:
+            raise SpecError("piers", pn, "pier names must be non-empty and contain no '/'")
+        if not (isinstance(val, tuple) and len(val) == 2 and isinstance(val[0], Pier3DSpec)):
+            raise SpecError(f"piers[{pn}]", val, "must be a (Pier3DSpec, x) pair")
+        if val[0].kind == "flexible":
+            raise SpecError(f"piers[{pn}].kind", "flexible", "flexible 3D piers are not built yet; use kind='rigid'")
+    fixed = _node(mbs, eii.NodePointGround, referenceCoordinates=[0.0, 0.0, 0.0])
+    fixed_marker = _cm(mbs, fixed, 0)
+    built: Dict[str, _Pier] = {}
+    hinge_rows = []
+    for pn, (spec, x) in piers.items():
+        p, rows = _build_rigid_pier(mbs, pn, spec, float(x), int(ground_node_of(pn)), fixed_marker, deck_level, gravity)
+        built[pn] = p
+        hinge_rows += rows
+    hinges = None
+    if hinge_rows:
+        laws, pairs, hnames = zip(*hinge_rows)
+        hinges = add_hinges(mbs, hooks, laws, pairs, hnames)
+    sub_ref = [None]  # the friction user functions read the state of the finished object
+    bearings = []
+    nf = 0
+    for s in sites:
+        if s.pier is not None:
+            p = built[s.pier]
+            sm = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=p.body,
+                                                          localPosition=[float(s.x - p.x), p.spec.height, float(s.z)])))
+        else:
+            sm = _seat_node(mbs, int(ground_node_of(s.name)), (s.x, deck_level, s.z))
+        fi = -1
+        if s.support.kind == "friction":
+            fi, nf = nf, nf + 1
+        bearings.append(_build_bearing(mbs, s, sm, fi, sub_ref))
+    sub = BuiltSubstructure3D(mbs, list(built.values()), bearings, hinges)
+    sub_ref[0] = sub
+    hooks.pre_step.append(sub._pre_step)
+    hooks.post_step.append(sub._post_step)
+    return sub
+
+
+# ---------------------------------------------------------------------------- test rig
+@dataclass
+class RigResult:
+    """Channels of a :func:`run_test_rig` run: ``time`` (nt,), ``channels`` name -> (nt,), ``meta``."""
+
+    time: np.ndarray
+    channels: Dict[str, np.ndarray]
+    meta: dict
+    frequencies: Optional[np.ndarray] = None
+
+
+def _rig_system(piers, bearings, gravity, deck_level):
+    from .._exu import new_system
+
+    sc, mbs = new_system()
+    fixed = _node(mbs, eii.NodePointGround, referenceCoordinates=[0.0, 0.0, 0.0])
+    gnode = _node(mbs, eii.NodePoint, referenceCoordinates=[0.0, 0.0, 0.0])
+    _add(mbs, eii.ObjectMassPoint, nodeNumber=gnode, mass=1.0)
+    drives = [_add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[_cm(mbs, fixed, c), _cm(mbs, gnode, c)])
+              for c in range(3)]
+    sites, masses = [], []
+    for (name, support, x, z, pier, mass) in bearings:
+        dn = _node(mbs, eii.NodePoint, referenceCoordinates=[float(x), float(deck_level), float(z)])
+        _add(mbs, eii.ObjectMassPoint, nodeNumber=dn, mass=float(mass))
+        mk = int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=dn)))
+        if gravity > 0:
+            mbs.AddLoad(eii.LoadForceVector(markerNumber=mk, loadVector=[0.0, -float(mass) * gravity, 0.0]))
+        sites.append(BearingSite(name=name, support=support, x=float(x), z=float(z), deck_marker=mk, pier=pier))
+        masses.append(dn)
+    hooks = StepHooks()
+    sub = build_substructure_3d(mbs, sites=sites, piers=piers, ground_node_of=lambda n: gnode,
+                                deck_level=deck_level, hooks=hooks, gravity=gravity)
+    return sc, mbs, hooks, sub, gnode, drives
+
+
+def run_test_rig(*, piers: Mapping[str, Tuple[Pier3DSpec, float]], bearings: Sequence[tuple], ground_acc: Mapping,
+                 dt_record: float, dt: float, duration: float, gravity: float = 0.0, deck_level: float = 0.0,
+                 newmark: bool = True, spectral_radius: float = 0.9, rel_tol: float = 1e-10,
+                 frequencies: bool = False) -> RigResult:
+    """Small standalone systems for validating the substructure (used by tests/test_3d_substructure.py).
+
+    One moving ground node (prescribed in displacement, the exact integral of
+    the piecewise-linear record) carries all piers and abutment seats; every
+    bearing carries its own lumped deck mass at the bearing point.
+
+    Parameters
+    ----------
+    piers : mapping name -> (Pier3DSpec, x)
+    bearings : sequence of (name, Support3DSpec, x, z, pier name or None, deck mass [kg])
+    ground_acc : mapping 'x' / 'y' / 'z' -> acceleration samples [m/s^2] at ``dt_record``
+    dt, duration : float
+        Step and end time [s].
+    gravity : float
+        > 0 adds weights and a static gravity stage first.
+    newmark : bool
+        Newmark average acceleration (as the OpenSees references) instead of
+        generalized-alpha with ``spectral_radius``.
+    frequencies : bool
+        Also return the lowest undamped frequencies [Hz] about the reference configuration.
+    """
+    from .._exu import simulation_settings
+    from ...records.integration import evaluate, integrate
+
+    sc, mbs, hooks, sub, gnode, drives = _rig_system(piers, bearings, gravity, deck_level)
+    n_steps = int(round(duration / dt))
+    grid = np.arange(n_steps + 3) * dt
+    exact = []  # the exact (cubic) integral of the piecewise-linear record, tabulated on the step grid
+    for key in "xyz":
+        acc = np.asarray(ground_acc.get(key, np.zeros(2)), dtype=float)
+        vel, u = integrate(acc, dt_record)
+        exact.append(np.asarray(evaluate(np.minimum(grid, (acc.size - 1) * dt_record), acc, vel, u, dt_record).disp))
+
+    def drive(mbs_, t):
+        k = min(int(round(t / dt)), grid.size - 1)
+        for c in range(3):
+            mbs_.SetObjectParameter(drives[c], "offset", float(exact[c][k]))
+
+    hooks.pre_step.insert(0, drive)
+    rec_t: List[float] = []
+    rec: List[Dict[str, float]] = []
+    sd = mbs.systemData
+
+    def record(mbs_, t):
+        ch = sub.channels_at_step()
+        q, a = np.asarray(sd.GetODE2Coordinates()), np.asarray(sd.GetODE2Coordinates_tt())
+        g = list(sd.GetNodeLTGODE2(gnode))
+        for c, key in enumerate("xyz"):
+            ch[f"ground/rig/u{key}"] = float(q[g[c]])
+            ch[f"ground/rig/a{key}"] = float(a[g[c]])
+        if rec_t and t == rec_t[-1]:
+            rec_t.pop()
+            rec.pop()
+        rec_t.append(float(t))
+        rec.append(ch)
+
+    hooks.post_step.append(record)
+    mbs.Assemble()
+    sub.bind(mbs)
+    freqs = None
+    if frequencies:
+        vals = mbs.ComputeODE2Eigenvalues(computeComplexEigenvalues=False, useAbsoluteValues=True,
+                                          convert2Frequencies=True)
+        vals = np.sort(np.asarray(vals[0], dtype=float))  # (values, vectors)
+        freqs = vals[vals > 1e-3]
+    s = simulation_settings(end_time=duration, n_steps=n_steps, spectral_radius=spectral_radius, rel_tol=rel_tol,
+                            abs_tol=1e-10, max_discontinuous_iterations=5)
+    if newmark:
+        ga = s.timeIntegration.generalizedAlpha
+        ga.useNewmark, ga.newmarkBeta, ga.newmarkGamma, ga.useIndex2Constraints = True, 0.25, 0.5, False
+    if gravity > 0:
+        exu.SolveStatic(mbs, s)
+        q = sd.GetODE2Coordinates()
+        sd.SetODE2Coordinates(q, configuration=exu.ConfigurationType.Initial)
+        sub.after_static(mbs)
+    hooks.install(mbs)  # after the static stage, which also calls the step hooks
+    mbs.SolveDynamic(s)
+    names = list(rec[0].keys())
+    channels = {k: np.array([r[k] for r in rec]) for k in names}
+    return RigResult(time=np.array(rec_t), channels=channels, meta=sub.meta(), frequencies=freqs)
+

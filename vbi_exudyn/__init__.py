@@ -12,3 +12,6 @@ from .specs import *  # noqa: F401,F403
 from .results import Results  # noqa: F401
 from .engine.model import CompiledModel, compile_scenario, simulate  # noqa: F401
 from .roughness import RoughnessProfile, iso8608_profile, profile_from_file  # noqa: F401
+from .specs.three_d import (Deck3DSpec, Excitation3D, GroundMotion3D, Lane, Output3DSpec, Scenario3D,  # noqa: F401,E402
+                            Transverse3D, Vehicle3DSpec, VehiclePlacement3D)
+from .engine.three_d.model import CompiledModel3D, compile_scenario_3d, simulate_3d  # noqa: F401,E402

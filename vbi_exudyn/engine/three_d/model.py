@@ -1,0 +1,326 @@
+"""Compile a Scenario3D into a fresh Exudyn system and run it (the 3D counterpart of engine/model.py)."""
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional
+
+import numpy as np
+
+from .._exu import eii, exu, new_system, simulation_settings
+from ..hooks import StepHooks
+from ..recorder import Recorder
+from ...errors import SolveError, SpecError
+from ...results import Results
+from ...specs.three_d import Scenario3D
+from . import modal
+from .contact import ContactSet3D
+from .deck import RYZ, RZY, BuiltDeck3D, CoreSupports, Ground3D, build_core_supports, build_deck_3d, build_ground_3d
+from .vehicles import BuiltVehicle3D, build_vehicle_3d
+
+
+def _fmt_x(x: float) -> str:
+    return f"{x:g}"
+
+
+@dataclass
+class CompiledModel3D:
+    """A built 3D Exudyn system for one scenario; run it once with :meth:`run`."""
+
+    scenario: Scenario3D
+    _sc: object = field(repr=False)
+    _mbs: object = field(repr=False)
+    _deck: BuiltDeck3D = field(repr=False)
+    _grounds: Dict[str, Ground3D] = field(repr=False)
+    _supports: Optional[CoreSupports] = field(repr=False)
+    _sub: object = field(repr=False)
+    _vehicles: List[BuiltVehicle3D] = field(repr=False)
+    _contacts: Optional[ContactSet3D] = field(repr=False)
+    _hooks: StepHooks = field(repr=False)
+    _recorder: Recorder = field(repr=False)
+    _settings: object = field(repr=False)
+    n_coordinates: int = 0
+    static_wheel_loads: dict = field(default_factory=dict)
+    _static_q: np.ndarray = None
+    _ran: bool = False
+
+    @property
+    def channel_names(self) -> List[str]:
+        return list(self._recorder.names)
+
+    def modes(self, n: int = 10) -> dict:
+        """Lowest ``n`` modes about the static state: ``frequencies`` [Hz], ``kinds`` and the
+        shares of the squared mode vector in deck vertical / lateral / torsion / axial coordinates
+        and in the vehicles."""
+        f, V = modal.modes(self._mbs, self._settings, n)
+        base = self._deck.coord_index
+        groups = {"deck_vertical": base + 1, "deck_lateral": base + 2, "deck_axial": base + 0,
+                  "deck_torsion": np.concatenate([base + RYZ, base + RZY])}
+        ltg = self._mbs.systemData.GetNodeLTGODE2
+        veh = [i for bv in self._vehicles for nd in [bv.body_node] + bv.wheel_nodes for i in ltg(nd)]
+        groups["vehicle"] = np.array(veh, dtype=int)
+        kinds, shares = [], []
+        for i in range(len(f)):
+            v = V[:, i] ** 2
+            tot = {k: float(v[idx].sum()) if len(idx) else 0.0 for k, idx in groups.items()}
+            s = sum(tot.values()) or 1.0
+            sh = {k: val / s for k, val in tot.items()}
+            kinds.append(max(sh, key=sh.get))
+            shares.append(sh)
+        return {"frequencies": f, "kinds": tuple(kinds), "shares": tuple(shares)}
+
+    def run(self) -> Results:
+        if self._ran:
+            raise RuntimeError("a CompiledModel3D runs once; compile the scenario again for a new run")
+        self._ran = True
+        return _run(self)
+
+
+def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
+    """Build a fresh Exudyn system for ``scenario`` and solve the static gravity stage."""
+    if not isinstance(scenario, Scenario3D):
+        raise SpecError("scenario", scenario, "must be a Scenario3D")
+    sc, mbs = new_system()
+    hooks = StepHooks()
+    d = scenario.deck
+    moving = scenario.excitation is not None
+    fixed = int(mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0], visualization=eii.VNodePointGround(show=False))))
+    deck = build_deck_3d(mbs, d, gravity=scenario.gravity, self_weight=scenario.deck_self_weight)
+    group_names = sorted({s.ground for s in d.supports})
+    grounds = {g: build_ground_3d(mbs, moving=moving, fixed_node=fixed) for g in group_names}
+    sub = None
+    supports = None
+    if scenario.substructure is not None:
+        from .integration import build_substructure_for
+        sub = build_substructure_for(mbs, scenario, deck, grounds, hooks)
+    else:
+        supports = build_core_supports(mbs, d, deck, grounds, fixed)
+    L = d.length
+    vehicles = []
+    for p in scenario.vehicles:
+        xf, vf = p.front_axle_x(np.array([0.0]), L)
+        vehicles.append(build_vehicle_3d(mbs, p, z_lane=d.lane(p.lane).offset_z, x_front0=float(xf[0]), vx0=float(vf[0]),
+                                         gravity=scenario.gravity))
+    contacts = None
+    if vehicles:
+        first, last = d.supports[0].ground, d.supports[-1].ground
+        contacts = ContactSet3D(mbs, deck=deck, approach=grounds[first], exit_=grounds[last], vehicles=vehicles,
+                                deck_length=L, duration=scenario.duration, dt=scenario.dt,
+                                unilateral=scenario.contact == "unilateral")
+    mbs.Assemble()
+    n = mbs.systemData.ODE2Size()
+    deck.coord_index = np.array([mbs.systemData.GetNodeLTGODE2(nd)[0] for nd in deck.nodes], dtype=int)
+    sv = scenario.solver
+    settings = simulation_settings(end_time=scenario.duration, n_steps=scenario.n_steps,
+                                   spectral_radius=sv.spectral_radius, rel_tol=sv.newton_rel_tol,
+                                   abs_tol=sv.newton_abs_tol, max_discontinuous_iterations=sv.max_discontinuous_iterations)
+    # the run starts from the static equilibrium (zero accelerations); computing them would need the
+    # singular mass matrix of the massless cross-section coordinates (Exudyn warns and uses zero)
+    settings.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
+    model = CompiledModel3D(scenario=scenario, _sc=sc, _mbs=mbs, _deck=deck, _grounds=grounds, _supports=supports,
+                            _sub=sub, _vehicles=vehicles, _contacts=contacts, _hooks=hooks, _recorder=None,
+                            _settings=settings, n_coordinates=n)
+    _static_stage(model)
+    model._recorder = _make_recorder(model)
+    return model
+
+
+def _static_stage(model: CompiledModel3D) -> None:
+    mbs = model._mbs
+    n = model.n_coordinates
+    sc = model.scenario
+    cs = model._contacts
+    if cs is not None:
+        cs.place(mbs, 0.0)
+    if sc.gravity > 0 and (sc.deck_self_weight or sc.vehicles or model._sub is not None):
+        try:
+            ok = exu.SolveStatic(mbs, model._settings)
+            why = ""
+        except Exception as e:  # Exudyn raises SolverError when Newton fails
+            ok, why = False, str(e).splitlines()[0]
+        if ok is False:
+            raise SolveError(f"scenario {sc.name!r}: static gravity stage did not converge ({why})", 0.0)
+    q = np.array(mbs.systemData.GetODE2Coordinates())
+    if not np.all(np.isfinite(q)):
+        raise SolveError("static gravity stage gave non-finite coordinates", 0.0)
+    if cs is not None:
+        N = cs.normal_forces(mbs)
+        for c in np.flatnonzero(N <= 0):
+            raise SolveError(f"{cs.names[c]} carries no load in the static stage (contact force {N[c]:.3g} N)", 0.0)
+        for c, nm in enumerate(cs.names):
+            _, veh, wheel = nm.split("/")
+            model.static_wheel_loads.setdefault(veh, {})[wheel] = float(N[c])
+    mbs.systemData.SetODE2Coordinates(q.tolist(), configuration=exu.ConfigurationType.Initial)
+    v0 = np.zeros(n)
+    ltg = mbs.systemData.GetNodeLTGODE2
+    for bv in model._vehicles:
+        _, vf = bv.placement.front_axle_x(np.array([0.0]), sc.deck.length)
+        for nd in [bv.body_node] + bv.wheel_nodes:
+            v0[ltg(nd)[0]] = vf[0]
+    mbs.systemData.SetODE2Coordinates_t(v0.tolist(), configuration=exu.ConfigurationType.Initial)
+    ae = mbs.systemData.GetAECoordinates()
+    mbs.systemData.SetAECoordinates(ae, configuration=exu.ConfigurationType.Initial)
+    model._static_q = q
+
+
+def _ground_drivers(model: CompiledModel3D):
+    sc = model.scenario
+    ex = sc.excitation
+    if ex is None:
+        return []
+    grid = np.minimum(np.arange(sc.n_steps + 3) * sc.dt, sc.duration)
+    out = []
+    for name, g in model._grounds.items():
+        grp = ex.groups[name]
+        tab = np.array(grp.displacement(grid)).T.copy()  # (n_grid, 3)
+        out.append((g, grp, tab))
+    return out
+
+
+def _make_recorder(model: CompiledModel3D) -> Recorder:
+    mbs = model._mbs
+    sc = model.scenario
+    n = model.n_coordinates
+    rec = Recorder(n + 1)
+    ltg = mbs.systemData.GetNodeLTGODE2
+    bd = model._deck
+    xs = sc.outputs.deck_points
+    if xs is None:
+        pos = sc.deck.support_positions
+        xs = tuple(0.5 * (pos[i] + pos[i + 1]) for i in range(len(pos) - 1))
+    nodes, wts = bd.weights(np.array(xs))
+    for x, nd, w in zip(xs, nodes, wts):
+        key = f"deck/x={_fmt_x(x)}"
+        base = bd.coord_index[nd]
+        for c, comp in enumerate("xyz"):
+            rec.linear(f"{key}/u{comp}", "m", "q", base + c, w)
+            rec.linear(f"{key}/a{comp}", "m/s2", "a", base + c, w)
+        # rotation about x from the two cross-section vectors (small rotations)
+        rec.linear(f"{key}/torsion", "rad", "q", np.concatenate([base + RYZ, base + RZY]), np.concatenate([0.5 * w, -0.5 * w]))
+    for name, g in model._grounds.items():
+        if not g.moving:
+            continue
+        gi = list(ltg(g.node))
+        for c, comp in enumerate("xyz"):
+            rec.linear(f"ground/{name}/u{comp}", "m", "q", [gi[c]], [1.0])
+            rec.linear(f"ground/{name}/a{comp}", "m/s2", "a", [gi[c]], [1.0])
+    if model._supports is not None:
+        sup = model._supports
+        for i, nm in enumerate(sup.names):
+            dn = bd.coord_index[bd.support_nodes[i]]
+            g = sup.ground_of_line[i]
+            gi = list(ltg(g.node)) if g.moving else [n, n, n]
+            for c, comp in enumerate("xyz"):
+                rec.linear(f"bearing/{nm}/u{comp}_rel", "m", "q", [dn + c, gi[c]], [1.0, -1.0])
+    if model._sub is not None and hasattr(model._sub, "channels_at_step"):
+        names, units = model._sub.channel_names()
+        rec.computed(names, units, model._sub.channels_at_step)
+    cs = model._contacts
+    for bv in model._vehicles:
+        g = list(ltg(bv.body_node))
+        key = f"vehicle/{bv.name}/body"
+        x_ref = float(mbs.GetNodeParameter(bv.body_node, "referenceCoordinates")[0])
+        rec.linear(f"{key}/x", "m", "q", [g[0]], [1.0], constant=x_ref)
+        rec.linear(f"{key}/uy", "m", "q", [g[1]], [1.0])
+        for c, comp in enumerate("xyz"):
+            rec.linear(f"{key}/a{comp}", "m/s2", "a", [g[c]], [1.0])
+        rec.linear(f"{key}/roll", "rad", "q", [g[3]], [1.0])
+        rec.linear(f"{key}/yaw", "rad", "q", [g[4]], [1.0])
+        rec.linear(f"{key}/pitch", "rad", "q", [g[5]], [1.0])
+        rec.linear(f"{key}/roll_acc", "rad/s2", "a", [g[3]], [1.0])
+    if cs is not None:
+        veh_rows = [np.flatnonzero(cs.vehicle_index == iv) for iv in range(len(model._vehicles))]
+        body_z = [list(ltg(bv.body_node))[2] for bv in model._vehicles]
+        z_off = np.array([bv.placement.lateral_offset for bv in model._vehicles])
+
+        def contact_channels(q, v, a):
+            N = np.where(cs.in_contact, cs.normal_forces(mbs), 0.0)
+            dz = cs.deck_point_z(mbs)
+            uz = np.array([q[bz] - dz[rows].mean() for bz, rows in zip(body_z, veh_rows)]) + z_off
+            return np.concatenate([N, (~cs.in_contact).astype(float), cs.slip[:, 1], cs.x, cs.contact_z(mbs), uz])
+
+        names = ([f"{nm}/contact_force" for nm in cs.names] + [f"{nm}/lift_off" for nm in cs.names]
+                 + [f"{nm}/lateral_slip" for nm in cs.names] + [f"{nm}/x" for nm in cs.names]
+                 + [f"{nm}/z" for nm in cs.names] + [f"vehicle/{bv.name}/body/uz" for bv in model._vehicles])
+        units = ["N"] * cs.n + ["1"] * cs.n + ["m"] * (3 * cs.n) + ["m"] * len(model._vehicles)
+        rec.computed(names, units, contact_channels)
+    return rec
+
+
+def _run(model: CompiledModel3D) -> Results:
+    sc = model.scenario
+    mbs = model._mbs
+    n = model.n_coordinates
+    rec = model._recorder
+    hooks = model._hooks
+    every = sc.outputs.every
+    rec.start(sc.n_steps // every + 2)
+    solver = exu.MainSolverImplicitSecondOrder()
+    cs = model._contacts
+    sdata = mbs.systemData
+    drivers = _ground_drivers(model)
+    dt = sc.dt
+    if drivers:
+        def drive_ground(mbs_, t):
+            # PreStep gets the step's end time: prescribe the ground there
+            k = int(round(t / dt))
+            for g, grp, tab in drivers:
+                if abs(k * dt - t) <= 1e-9 * dt and k < len(tab):
+                    u = tab[k]
+                else:
+                    u = [float(np.asarray(c)[0]) for c in grp.displacement(np.array([t]))]
+                for c in range(3):
+                    mbs_.SetObjectParameter(g.drives[c], "offset", float(u[c]))
+
+        hooks.pre_step.append(drive_ground)
+    if cs is not None:
+        hooks.pre_step.append(lambda mbs_, t: cs.place(mbs_, t))
+        if cs.unilateral or np.any(np.isfinite(cs.mu)):
+            hooks.post_newton.append(lambda mbs_, t: cs.post_newton(mbs_))
+    state = {"step": 0, "nonfinite": None}
+    qb, vb, ab = np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1)
+
+    def record(mbs_, t):
+        k = state["step"]
+        state["step"] += 1
+        if k % every:
+            return
+        qb[:n] = sdata.GetODE2Coordinates()
+        if state["nonfinite"] is None and not np.isfinite(qb.sum()):
+            state["nonfinite"] = t
+        vb[:n] = sdata.GetODE2Coordinates_t()
+        ab[:n] = sdata.GetODE2Coordinates_tt()
+        rec.record(t, qb, vb, ab)
+
+    hooks.post_step.append(record)
+    hooks.install(mbs)
+    t0 = _time.perf_counter()
+    err = None
+    try:
+        ok = solver.SolveSystem(mbs, model._settings)
+    except Exception as e:  # Exudyn raises on Newton failure below the minimum step size
+        ok, err = False, e
+    wall = _time.perf_counter() - t0
+    t_arr, ch, units = rec.channels()
+    meta = {"scenario": sc.name, "wall_time_s": wall, "dt": sc.dt, "n_coordinates": n,
+            "newton_iterations": int(solver.it.newtonStepsCount), "jacobian_updates": int(solver.it.newtonJacobiCount),
+            "steps": int(state["step"]) - 1, "python_callback_s": float(hooks.seconds),
+            "python_callbacks": int(hooks.calls), "contact_switches": int(cs.switches) if cs else 0,
+            "tyre_slide_events": int(cs.slide_events) if cs else 0,
+            "static_wheel_loads": model.static_wheel_loads}
+    if model._sub is not None and hasattr(model._sub, "meta"):
+        meta.update(model._sub.meta())
+    t_end = float(t_arr[-1]) if len(t_arr) else 0.0
+    finished = ok is not False and err is None and t_end >= sc.duration - 0.5 * sc.dt and state["nonfinite"] is None
+    res = Results(time=t_arr, channels=ch, units=units, meta=meta, complete=finished)
+    if not finished:
+        why = (f"the solution became non-finite at t = {state['nonfinite']:.6g} s" if state["nonfinite"] is not None
+               else f"the solver stopped{': ' + str(err).splitlines()[0] if err else ''}")
+        raise SolveError(f"scenario {sc.name!r}: {why}; results up to there are kept (complete=False)", t_end,
+                         partial_results=res)
+    return res
+
+
+def simulate_3d(scenario: Scenario3D) -> Results:
+    """Compile ``scenario`` into a fresh 3D system and run it."""
+    return compile_scenario_3d(scenario).run()

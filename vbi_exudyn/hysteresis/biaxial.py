@@ -163,7 +163,8 @@ def biaxial_trial(state: BiaxialState, theta) -> Tuple[np.ndarray, np.ndarray]:
     r, over = law.radial_return(r_tr)
     M = law.b * law.k0 * th + r
     eye = np.broadcast_to(np.eye(2), (state.n, 2, 2))
-    norm = np.maximum(np.hypot(r_tr[:, 0], r_tr[:, 1]), 1e-300)
+    norm = np.hypot(r_tr[:, 0], r_tr[:, 1])
+    norm = np.where(over, norm, 1.0)  # only plastic rows use it, and those have norm > radius > 0
     nvec = r_tr / norm[:, None]
     radius = (1.0 - law.b) * law.My
     plastic = ke * (radius / norm)[:, None, None] * (eye - nvec[:, :, None] * nvec[:, None, :])

@@ -137,6 +137,8 @@ class _BiaxialHinge:
             # generalized forces are on the right-hand side: the hinge moment acts against theta
             return [0.0, 0.0, 0.0, -(kb * thx + rx), 0.0, -(kb * thz + rz)]
 
+        # no jacobianUserFunction: with the modified Newton the Jacobian is rarely updated, and a Python
+        # consistent tangent measured twice the wall time of the numerical one
         self._uf = force
         self.obj = _add(mbs, eii.ObjectGenericODE2, nodeNumbers=[node], massMatrix=exu.MatrixContainer(np.zeros((6, 6))),
                         forceUserFunction=force)
@@ -371,7 +373,7 @@ class BuiltSubstructure3D:
     def _hinge_now(self, p: _Pier) -> Dict[str, Tuple[float, float, float, float]]:
         res = {}
         if p.biaxial is not None:
-            r = p.biaxial.history()[-1]
+            r = p.biaxial._rec[-1]  # (4, 2); history() would copy all samples
             for c, d in enumerate(("hinge_x", "hinge_z")):
                 res[d] = tuple(float(r[k, c]) for k in range(4))
             return res

@@ -1,0 +1,366 @@
+"""3D piers with biaxial base hinges and 3D bearings, each against an independent reference.
+
+Systems are built by ``vbi_exudyn.engine.three_d.substructure.run_test_rig``: one moving ground node
+(prescribed displacement = exact integral of the record), rigid piers on it, and a lumped deck mass
+on every bearing. References:
+
+* hinge responses: OpenSeesPy SDOF (Steel01, Newmark average acceleration, tests/reference/opensees_sdof.py)
+  of the rigid pier's equivalent SDOF in the cap displacement u = H theta (see ``_sdof``);
+* friction: a Moreau-type fine-step integrator of the rigid-plastic 2D Coulomb block written here;
+* frequencies: closed-form SDOF / 2-DOF eigenvalues;
+* coupled hinge and friction laws: the 1D Bilinear law along a fixed direction, and direct algebra.
+Measured deviations are quoted in each test docstring.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from vbi_exudyn.errors import SpecError
+from vbi_exudyn.hysteresis import Bilinear, Elastic
+from vbi_exudyn.hysteresis import base as hb
+from vbi_exudyn.hysteresis import biaxial as hbx
+from vbi_exudyn.specs.three_d_substructure import (Pier3DSpec, Support3DSpec, elastomeric_bearing_3d,
+                                                   fixed_bearing_3d, friction_bearing_3d, movable_bearing_3d)
+from vbi_exudyn.engine.three_d.substructure import run_test_rig
+
+G = 9.80665
+H, M_COL, CAP, MD = 10.0, 5000.0, 1.0e5, 2.0e5   # pier height, column mass per length, cap, deck mass
+J_CAP = (2.0e5, 1.0e4, 4.0e5)                      # cap rotary inertia about (x, y, z) [kg m^2]
+B, DT, DURATION = 0.02, 0.002, 20.0
+
+
+def _j_base(axis):
+    """Pier rotary inertia about the base, axis 'x' (transverse) or 'z' (longitudinal) [kg m^2]."""
+    return M_COL * H * H**2 / 3.0 + CAP * H**2 + J_CAP[0 if axis == "x" else 2]
+
+
+def _law(axis, T0, fy_ratio):
+    """Bilinear hinge giving period T0 and yield moment fy_ratio * m_eq g H in that bending plane."""
+    m_eq = _j_base(axis) / H**2 + MD
+    k_lat = m_eq * (2 * np.pi / T0) ** 2
+    return Bilinear(k0=k_lat * H**2, My=fy_ratio * m_eq * G * H, b=B)
+
+
+LAW_X = _law("x", 0.7, 0.25)   # transverse bending (moment about x)
+LAW_Z = _law("z", 0.8, 0.20)   # longitudinal bending (moment about z)
+
+
+def _pier(**kw):
+    kw.setdefault("hinge_x", LAW_X)
+    kw.setdefault("hinge_z", LAW_Z)
+    return Pier3DSpec(height=H, mass_per_length=M_COL, cap_mass=CAP, cap_inertia=J_CAP, **kw)
+
+
+def _sdof(axis, law, ag, dt_rec, duration):
+    """OpenSees equivalent SDOF of the rigid pier + deck in the cap displacement u = H theta.
+
+    m = J_base / H^2 + M_deck, load -L a_g with L = m_col / 2 + cap + M_deck, k = k0 / H^2, Fy = My / H."""
+    from reference.opensees_sdof import sdof_steel01
+
+    m_eq = _j_base(axis) / H**2 + MD
+    L = M_COL * H / 2.0 + CAP + MD
+    n = int(round(duration / dt_rec)) + 1
+    return sdof_steel01(m_eq, law.k0 / H**2, law.My / H, law.b, 0.0, (L / m_eq) * ag[:n], dt_rec, DT)
+
+
+@pytest.fixture(scope="module")
+def el_centro():
+    import pathlib
+
+    pytest.importorskip("openseespy.opensees")
+    path = pathlib.Path(__file__).resolve().parents[1].parent / "shared" / "records" / "elcentro1940_NS_IELC180_PEERold.AT2"
+    if not path.exists():
+        pytest.skip(f"shared record not found: {path}")
+    from reference.opensees_sdof import read_peer_at2
+
+    dt_rec, acc = read_peer_at2(path)
+    return dt_rec, acc[: int(DURATION / dt_rec) + 1] * G
+
+
+def _rig(ground_acc, dt_rec, pier=None, support=None, duration=DURATION):
+    return run_test_rig(piers={"P1": (pier or _pier(), 0.0)},
+                        bearings=[("B1", support or fixed_bearing_3d(), 0.0, 0.0, "P1", MD)],
+                        ground_acc=ground_acc, dt_record=dt_rec, dt=DT, duration=duration)
+
+
+def _compare(u, t, t_ref, u_ref):
+    """(peak rel. error, residual error / peak, max |du| / peak)."""
+    ur = np.interp(t, t_ref, u_ref)
+    pk = np.abs(u_ref).max()
+    return np.abs(u).max() / pk - 1.0, (u[-1] - ur[-1]) / pk, np.abs(u - ur).max() / pk
+
+
+@pytest.mark.parametrize("axis", ["x", "z"])
+def test_rigid_pier_one_direction_vs_opensees_sdof(el_centro, axis):
+    """(1) El Centro along x only (longitudinal hinge, moment about z) and along z only (transverse hinge,
+    moment about x) vs the OpenSees SDOF, required within 1 % of the peak.
+    Measured (dt = 2 ms, 20 s): x: peak +9.7e-5, residual -7.3e-5 of the peak, max |du| 1.6e-4 of the peak
+    (ductility 2.33); z: peak -1.2e-4, residual +2.3e-5, max |du| 1.5e-4 (ductility 2.25).
+    The other direction stays exactly at rest."""
+    dt_rec, ag = el_centro
+    r = _rig({axis: ag}, dt_rec)
+    c = r.channels
+    hinge, law, other = ("hinge_z", LAW_Z, "z") if axis == "x" else ("hinge_x", LAW_X, "x")
+    u = c[f"pier/P1/top/u{axis}_rel"]
+    t_ref, u_ref = _sdof("z" if axis == "x" else "x", law, ag, dt_rec, DURATION)
+    e_pk, e_res, e_max = _compare(u, r.time, t_ref, u_ref)
+    print(f"[{axis}] peak {np.abs(u).max():.6f} vs {np.abs(u_ref).max():.6f} m ({e_pk:+.2e}), residual {e_res:+.2e}, "
+          f"max |du| {e_max:.2e} of the peak; ductility {r.meta['hinges']['P1'][hinge]['ductility']:.2f}")
+    assert 1.5 < r.meta["hinges"]["P1"][hinge]["ductility"] < 8.0  # the hinge really yields
+    assert abs(e_pk) < 0.01 and abs(e_res) < 0.01 and e_max < 0.01
+    assert np.abs(c[f"pier/P1/top/u{other}_rel"]).max() < 1e-12
+    assert r.meta["hinges"]["P1"]["hinge_z" if hinge == "hinge_x" else "hinge_x"]["ductility"] == 0.0
+    # geometry and signs: theta_z > 0 moves the cap to -x, theta_x > 0 moves it to +z
+    th = c[f"pier/P1/{hinge}/rotation"]
+    expected = -H * np.sin(th) if axis == "x" else H * np.sin(th)
+    np.testing.assert_allclose(u, expected, atol=1e-9 * np.abs(u).max())
+    # hinge channels follow the 1D law driven by the recorded rotations
+    np.testing.assert_allclose(c[f"pier/P1/{hinge}/moment"], hb.response(law, th), rtol=0, atol=1e-9 * law.My)
+    assert c[f"pier/P1/{hinge}/dissipated_energy"][-1] > 0
+    assert np.abs(c[f"bearing/B1/u{axis}_rel"]).max() < 1e-12
+
+
+def test_rigid_pier_45_degrees_uncoupled_hinges_superpose(el_centro):
+    """(2) The record at 45 deg (a cos45 in x, a sin45 in z) with two uncoupled bilinear hinges equals the two
+    1D OpenSees SDOF responses to the components, within 1 % of the peak. Superposition holds only because
+    the hinges are uncoupled, the pier is a symmetric rigid body and the rotations stay small: the Tait-Bryan
+    kinematics couple the directions at second order (u_x = -H sin theta_z, u_z = H cos theta_z sin theta_x).
+    Measured: x peak +3.1e-5, max |du| 9.0e-5 of the peak; z peak +1.6e-4, max |du| 2.4e-4."""
+    dt_rec, ag = el_centro
+    c45 = math.cos(math.pi / 4)
+    r = _rig({"x": c45 * ag, "z": c45 * ag}, dt_rec)
+    for axis, law, plane in (("x", LAW_Z, "z"), ("z", LAW_X, "x")):
+        u = r.channels[f"pier/P1/top/u{axis}_rel"]
+        t_ref, u_ref = _sdof(plane, law, c45 * ag, dt_rec, DURATION)
+        e_pk, e_res, e_max = _compare(u, r.time, t_ref, u_ref)
+        print(f"[45 deg, {axis}] peak {np.abs(u).max():.6f} vs {np.abs(u_ref).max():.6f} m ({e_pk:+.2e}), "
+              f"residual {e_res:+.2e}, max |du| {e_max:.2e}")
+        assert abs(e_pk) < 0.01 and abs(e_res) < 0.01 and e_max < 0.01
+
+
+def test_coupled_circular_hinge_45_degrees_is_the_1d_law_along_the_diagonal(el_centro):
+    """(2b) A coupled CircularBilinear hinge (isotropic k0, My, b) under the full record along the 45 deg
+    diagonal moves on that diagonal, and its diagonal displacement equals the 1D OpenSees SDOF (Steel01 with
+    the same k0, My, b) under the full record, within 1 % of the peak. Measured: peak -1.2e-4, residual
+    +1.5e-5, max |du| 1.5e-4 of the peak; the off-diagonal motion stays below 1e-5 of the peak."""
+    dt_rec, ag = el_centro
+    # an isotropic pier: equal cap inertia about x and z so both bending planes have the same SDOF
+    pier = Pier3DSpec(height=H, mass_per_length=M_COL, cap_mass=CAP, cap_inertia=(J_CAP[0], J_CAP[1], J_CAP[0]),
+                      biaxial_hinge=hbx.CircularBilinear(k0=LAW_X.k0, My=LAW_X.My, b=B))
+    c45 = math.cos(math.pi / 4)
+    r = _rig({"x": c45 * ag, "z": c45 * ag}, dt_rec, pier=pier)
+    ux, uz = r.channels["pier/P1/top/ux_rel"], r.channels["pier/P1/top/uz_rel"]
+    diag = (ux + uz) / math.sqrt(2.0)  # relative displacement along the diagonal of the ground motion
+    t_ref, u_ref = _sdof("x", LAW_X, ag, dt_rec, DURATION)
+    e_pk, e_res, e_max = _compare(diag, r.time, t_ref, u_ref)
+    print(f"[coupled 45 deg] peak {np.abs(diag).max():.6f} vs {np.abs(u_ref).max():.6f} m ({e_pk:+.2e}), "
+          f"residual {e_res:+.2e}, max |du| {e_max:.2e}; off-diagonal {np.abs(ux - uz).max():.2e} m")
+    assert abs(e_pk) < 0.01 and abs(e_res) < 0.01 and e_max < 0.01
+    assert np.abs(ux - uz).max() < 1e-3 * np.abs(diag).max()
+    h = r.meta["hinges"]["P1"]
+    assert h["resultant_ductility"] > 1.5 and h["hinge_x"]["dissipated_energy"] > 0
+
+
+# ------------------------------------------------------------------------------------------------ friction
+MU, M_BLOCK, STICK = 0.1, 5.0e4, 1e-6
+
+
+def _rigid_plastic_block_2d(t, ag_x, ag_z, mu, g, h):
+    """Slip (x, z) of a rigid block on a circular Coulomb surface under ground acceleration.
+
+    Moreau time stepping with step h: v_tr = v - a_g h; the friction impulse is bounded by mu g h, so
+    v = 0 if |v_tr| <= mu g h, else v = v_tr (1 - mu g h / |v_tr|); s += v h. First order in h, no
+    elastic stick phase; independent of the engine's elastic-plastic return mapping."""
+    tt = np.arange(0.0, t[-1] + 0.5 * h, h)
+    ax, az = np.interp(tt, t, ag_x), np.interp(tt, t, ag_z)
+    s = np.zeros((tt.size, 2))
+    vx = vz = 0.0
+    sx = sz = 0.0
+    lim = mu * g * h
+    for i in range(1, tt.size):
+        am_x, am_z = 0.5 * (ax[i - 1] + ax[i]), 0.5 * (az[i - 1] + az[i])
+        wx, wz = vx - am_x * h, vz - am_z * h
+        nw = math.hypot(wx, wz)
+        if nw <= lim:
+            nx = nz = 0.0
+        else:
+            f = 1.0 - lim / nw
+            nx, nz = wx * f, wz * f
+        sx += 0.5 * (vx + nx) * h
+        sz += 0.5 * (vz + nz) * h
+        vx, vz = nx, nz
+        s[i] = sx, sz
+    return tt, s
+
+
+def test_friction_block_bidirectional_vs_rigid_plastic_2d():
+    """(3) A rigid block on a circular friction bearing (mu = 0.1, mu N / k_stick = 1e-6 m) under
+    bidirectional ground motion (x: 2 mu g sin 2 pi t, z: 1.5 mu g sin(2 pi 0.7 t + 0.5)) vs the rigid-plastic
+    2D Coulomb block (fine-step Moreau integrator, h = 2e-5 s): slip path within 2 % of its peak; while
+    sliding |V| = mu N (0.5 %) and the force on the block (-shear) opposes the slip velocity (cos < -0.999).
+    Measured (dt = 0.5 ms): path deviation 1.1e-3 of the 0.185 m peak; |V| / mu N = 1 to 1e-5;
+    max cos(-V, v) = -0.9997."""
+    dt_rec, T = 0.005, 4.0
+    t = np.arange(0.0, T + 1.0, dt_rec)
+    ramp = np.minimum(t / 0.5, 1.0)
+    ax = 2.0 * MU * G * np.sin(2 * np.pi * t) * ramp
+    az = 1.5 * MU * G * np.sin(2 * np.pi * 0.7 * t + 0.5) * ramp
+    k_stick = MU * M_BLOCK * G / STICK
+    r = run_test_rig(piers={}, bearings=[("F1", friction_bearing_3d(mu=MU, k_stick=k_stick), 0.0, 0.0, None, M_BLOCK)],
+                     ground_acc={"x": ax, "z": az}, dt_record=dt_rec, dt=5e-4, duration=T, gravity=G, newmark=False)
+    c = r.channels
+    s = np.column_stack([c["bearing/F1/ux_rel"], c["bearing/F1/uz_rel"]])
+    tt, s_ref = _rigid_plastic_block_2d(t, ax, az, MU, G, 2e-5)
+    ref = np.column_stack([np.interp(r.time, tt, s_ref[:, 0]), np.interp(r.time, tt, s_ref[:, 1])])
+    peak = np.abs(np.hypot(*s_ref.T)).max()
+    dev = np.hypot(*(s - ref).T).max() / peak
+    assert peak > 0.05  # it really slides, in both directions
+    assert np.abs(s_ref[:, 1]).max() > 0.02
+    N = c["bearing/F1/normal_force"]
+    np.testing.assert_allclose(N, M_BLOCK * G, rtol=1e-6)
+    V = np.column_stack([c["bearing/F1/shear_x"], c["bearing/F1/shear_z"]])
+    v = np.gradient(s, r.time, axis=0)
+    speed = np.hypot(*v.T)
+    # clearly sliding over 5 consecutive samples (excludes the stick-slip transitions)
+    sliding = np.convolve(speed > 2e-2, np.ones(5), "same") == 5
+    ratio = np.hypot(*V[sliding].T) / (MU * N[sliding])
+    # the force on the block is -shear (shear is the connector force, + when the deck is displaced +x)
+    cos = np.sum(-V[sliding] * v[sliding], axis=1) / (np.hypot(*V[sliding].T) * speed[sliding])
+    print(f"path deviation {dev:.2e} of the peak {peak:.4f} m; |V|/muN in [{ratio.min():.5f}, {ratio.max():.5f}]; "
+          f"max cos(-V, v) {cos.max():.6f}; {sliding.sum()} sliding samples")
+    assert dev < 0.02
+    assert sliding.sum() > 0.3 * sliding.size
+    np.testing.assert_allclose(ratio, 1.0, atol=5e-3)
+    assert cos.max() < -0.999  # the force on the block is opposite to its slip velocity
+    meta = r.meta["friction"]["F1"]
+    assert meta["max_slip"] == pytest.approx(np.hypot(*s.T).max(), rel=0.02)
+    assert meta["dissipated_energy"] > 0
+
+
+def test_friction_law_reference_trial_commit():
+    """The numpy friction law: trial never mutates, commit returns a new state; a radial return gives
+    |V| = limit along the trial direction and the committed slip makes V = k (u - s) exactly."""
+    st = hbx.friction_initial(2)
+    u = np.array([[3e-6, 4e-6], [1e-7, 0.0]])
+    V, over = hbx.friction_trial(st, u, 1e9, [1000.0, 1000.0])
+    assert np.all(st.slip == 0) and over.tolist() == [True, False]
+    np.testing.assert_allclose(V[0], [600.0, 800.0], rtol=1e-12)  # 1000 N along (3, 4)/5
+    np.testing.assert_allclose(V[1], [100.0, 0.0], rtol=1e-12)
+    st2 = hbx.friction_commit(st, u, 1e9, [1000.0, 1000.0])
+    assert st2 is not st and np.all(st.slip == 0)
+    np.testing.assert_allclose(1e9 * (u - st2.slip), V, rtol=1e-12)
+    assert st2.work[0] == pytest.approx(1000.0 * 4e-6, rel=1e-12)  # |V| |ds|, ds = 5e-6 - 1e-6
+    with pytest.raises(ValueError):
+        st2.slip[0, 0] = 1.0  # committed states are read-only
+
+
+def test_circular_bilinear_along_a_direction_is_the_1d_bilinear():
+    """The coupled hinge driven along a fixed direction equals the 1D Bilinear (Steel01) law; a rotating
+    path never leaves the yield circle shifted by the hardening term. Measured: 1e-16 relative."""
+    law1 = Bilinear(k0=2e9, My=1e7, b=0.03)
+    law2 = hbx.CircularBilinear(k0=2e9, My=1e7, b=0.03)
+    th = 4 * law1.theta_y * np.sin(np.linspace(0, 6 * np.pi, 400)) * np.linspace(0.2, 1.0, 400)
+    m1 = hb.response(law1, th)
+    d = np.array([0.6, -0.8])
+    st = hbx.biaxial_initial(law2)
+    m2 = []
+    for x in th:
+        M, _ = hbx.biaxial_trial(st, (x * d)[None])
+        st = hbx.biaxial_commit(st, (x * d)[None])
+        np.testing.assert_array_equal(st.moment, M)
+        m2.append(st.moment[0] @ d)
+    np.testing.assert_allclose(m2, m1, rtol=0, atol=1e-9 * law1.My)
+    assert hbx.biaxial_dissipated_energy(st)[0] == pytest.approx(_energy_1d(law1, th), rel=1e-9)
+    # circular path at 3 theta_y: the elastic-plastic part sits on its circle (1 - b) My
+    st = hbx.biaxial_initial(law2)
+    for a in np.linspace(0, 4 * np.pi, 300):
+        st = hbx.biaxial_commit(st, 3 * law1.theta_y * np.array([[np.cos(a), np.sin(a)]]))
+    assert np.hypot(*st.r[0]) == pytest.approx((1 - 0.03) * 1e7, rel=1e-12)
+
+
+def _energy_1d(law, th):
+    s = hb.initial_state(law)
+    for x in th:
+        s = hb.commit(s, [x])
+    return hb.dissipated_energy(s)[0]
+
+
+# ------------------------------------------------------------------------------------------------ frequencies
+def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
+    """(4) Longitudinal and transverse frequencies of the rigid pier with the deck on a fixed bearing vs the
+    SDOF sqrt(k / (J_base + M_deck H^2)) (different hinge stiffness and cap inertia per direction), and with the
+    deck on an elastomeric bearing (kx != kz) vs the closed-form 2-DOF eigenvalues; within 1 %.
+    Measured: agreement to 1e-12 relative (1.5442 / 1.9874 Hz; 0.9203 / 1.5732 / 2.9356 / 4.6351 Hz)."""
+    kx, kz = 3.0e9, 5.0e9  # hinge stiffness about x (transverse), about z (longitudinal)
+    pier = _pier(hinge_x=Elastic(k=kx), hinge_z=Elastic(k=kz))
+    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[("B1", fixed_bearing_3d(), 0.0, 0.0, "P1", MD)],
+                     ground_acc={}, dt_record=0.01, dt=0.01, duration=0.02, frequencies=True)
+    f_long = math.sqrt(kz / (_j_base("z") + MD * H**2)) / (2 * math.pi)
+    f_tran = math.sqrt(kx / (_j_base("x") + MD * H**2)) / (2 * math.pi)
+    print("fixed bearing:", r.frequencies[:2], f_tran, f_long)
+    np.testing.assert_allclose(r.frequencies[:2], sorted([f_long, f_tran]), rtol=0.01)
+    # deck on an elastomeric bearing: 2 DOF (cap u = H theta, deck w) per direction
+    kbx, kbz = 4.0e7, 9.0e6
+    r = run_test_rig(piers={"P1": (pier, 0.0)},
+                     bearings=[("B1", elastomeric_bearing_3d(kx=kbx, kz=kbz), 0.0, 0.0, "P1", MD)],
+                     ground_acc={}, dt_record=0.01, dt=0.01, duration=0.02, frequencies=True)
+    expected = []
+    for k_h, J, kb in ((kz, _j_base("z"), kbx), (kx, _j_base("x"), kbz)):
+        Mm = np.diag([J / H**2, MD])
+        K = np.array([[k_h / H**2 + kb, -kb], [-kb, kb]])
+        w2 = np.linalg.eigvals(np.linalg.solve(Mm, K)).real
+        expected += list(np.sqrt(w2) / (2 * math.pi))
+    print("elastomeric:", r.frequencies[:4], sorted(expected))
+    np.testing.assert_allclose(r.frequencies[:4], sorted(expected), rtol=0.01)
+
+
+def test_movable_bearing_free_direction_carries_nothing():
+    """A movable bearing free in x: the deck mass stays at rest in x (no force can reach it: exact), follows
+    the cap in z (uz_rel = 0), and its shear_x is zero. Free in x and z: at rest in both."""
+    t = np.arange(0.0, 2.0, 0.01)
+    a = 2.0 * np.sin(2 * np.pi * 1.3 * t)
+    for free in ("x", "xz"):
+        r = run_test_rig(piers={"P1": (_pier(), 0.0)},
+                         bearings=[("B1", movable_bearing_3d(free=free), 0.0, 0.0, "P1", MD)],
+                         ground_acc={"x": a, "z": a}, dt_record=0.01, dt=0.005, duration=1.9)
+        c = r.channels
+        deck_ux = c["pier/P1/top/ux"] + c["bearing/B1/ux_rel"]  # absolute deck displacement
+        assert np.abs(c["pier/P1/top/ux_rel"]).max() > 1e-3
+        assert np.abs(deck_ux).max() < 1e-9 and np.abs(c["bearing/B1/shear_x"]).max() < 1e-6
+        if free == "x":
+            assert np.abs(c["bearing/B1/uz_rel"]).max() < 1e-12
+            assert np.abs(c["bearing/B1/shear_z"]).max() > 1e3
+        else:
+            deck_uz = c["pier/P1/top/uz"] + c["bearing/B1/uz_rel"]
+            assert np.abs(deck_uz).max() < 1e-9 and np.abs(c["bearing/B1/shear_z"]).max() < 1e-6
+
+
+# ------------------------------------------------------------------------------------------------ bad input
+@pytest.mark.parametrize("make, field, value", [
+    (lambda: friction_bearing_3d(mu=-0.1, k_stick=1e9), "support.mu", -0.1),
+    (lambda: friction_bearing_3d(mu=0.0, k_stick=1e9), "support.mu", 0.0),
+    (lambda: friction_bearing_3d(mu=0.1, k_stick=0.0), "support.k_stick", 0.0),
+    (lambda: elastomeric_bearing_3d(kx=-1.0, kz=1e6), "support.kx", -1.0),
+    (lambda: elastomeric_bearing_3d(kx=1e6, kz=0.0), "support.kz", 0.0),
+    (lambda: Support3DSpec(kind="sliding"), "support.kind", "sliding"),
+    (lambda: movable_bearing_3d(free="y"), "support.free", "y"),
+    (lambda: Support3DSpec(ky=-5.0), "support.ky", -5.0),
+    (lambda: Pier3DSpec(height=0.0, mass_per_length=1.0), "pier.height", 0.0),
+    (lambda: Pier3DSpec(height=5.0, mass_per_length=1.0, kind="hollow"), "pier.kind", "hollow"),
+    (lambda: Pier3DSpec(height=5.0, mass_per_length=1.0, hinge_x="bilinear"), "pier.hinge_x", "bilinear"),
+    (lambda: Pier3DSpec(height=5.0, mass_per_length=1.0, cap_inertia=(1.0, -2.0, 1.0)), "pier.cap_inertia[y]", -2.0),
+    (lambda: Bilinear(k0=1e9, My=0.0), "My", 0.0),
+    (lambda: Bilinear(k0=1e9, My=-1e6), "My", -1e6),
+    (lambda: hbx.CircularBilinear(k0=1e9, My=0.0), "My", 0.0),
+    (lambda: Pier3DSpec(height=5.0, mass_per_length=1.0, hinge_x=LAW_X,
+                        biaxial_hinge=hbx.CircularBilinear(k0=1e9, My=1e6)), "pier.biaxial_hinge", None),
+])
+def test_bad_input_names_field_and_value(make, field, value):
+    """(5) Bad input raises SpecError naming the field and its value."""
+    with pytest.raises(SpecError) as ei:
+        make()
+    assert ei.value.field == field
+    if value is not None:
+        assert ei.value.value == value
+        assert repr(value) in str(ei.value)

@@ -291,6 +291,7 @@ def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
     """(4) Longitudinal and transverse frequencies of the rigid pier with the deck on a fixed bearing vs the
     SDOF sqrt(k / (J_base + M_deck H^2)) (different hinge stiffness and cap inertia per direction), and with the
     deck on an elastomeric bearing (kx != kz) vs the closed-form 2-DOF eigenvalues; within 1 %.
+    With the column's GJ the yaw frequency is sqrt(GJ / H / J_y).
     Measured: agreement to 1e-12 relative (1.5442 / 1.9874 Hz; 0.9203 / 1.5732 / 2.9356 / 4.6351 Hz)."""
     kx, kz = 3.0e9, 5.0e9  # hinge stiffness about x (transverse), about z (longitudinal)
     pier = _pier(hinge_x=Elastic(k=kx), hinge_z=Elastic(k=kz))
@@ -313,11 +314,20 @@ def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
         expected += list(np.sqrt(w2) / (2 * math.pi))
     print("elastomeric:", r.frequencies[:4], sorted(expected))
     np.testing.assert_allclose(r.frequencies[:4], sorted(expected), rtol=0.01)
+    # yaw on the column's torsional stiffness: sqrt((GJ / H) / J_y) with the deck point mass on the axis
+    GJ, tipl = 2.0e9, 800.0
+    pier = _pier(hinge_x=Elastic(k=kx), hinge_z=Elastic(k=kz), GJ=GJ, torsional_inertia_per_length=tipl)
+    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[("B1", fixed_bearing_3d(), 0.0, 0.0, "P1", MD)],
+                     ground_acc={}, dt_record=0.01, dt=0.01, duration=0.02, frequencies=True)
+    f_yaw = math.sqrt(GJ / H / (tipl * H + J_CAP[1])) / (2 * math.pi)
+    print("yaw:", r.frequencies[:3], f_yaw)
+    np.testing.assert_allclose(r.frequencies[:3], sorted([f_long, f_tran, f_yaw]), rtol=0.01)
 
 
 def test_movable_bearing_free_direction_carries_nothing():
     """A movable bearing free in x: the deck mass stays at rest in x (no force can reach it: exact), follows
-    the cap in z (uz_rel = 0), and its shear_x is zero. Free in x and z: at rest in both."""
+    the cap in z (uz_rel = 0), its shear_x is zero and shear_z = -M_deck a_z (Newton, within 1 % of the peak).
+    Free in x and z: at rest in both."""
     t = np.arange(0.0, 2.0, 0.01)
     a = 2.0 * np.sin(2 * np.pi * 1.3 * t)
     for free in ("x", "xz"):
@@ -330,7 +340,10 @@ def test_movable_bearing_free_direction_carries_nothing():
         assert np.abs(deck_ux).max() < 1e-9 and np.abs(c["bearing/B1/shear_x"]).max() < 1e-6
         if free == "x":
             assert np.abs(c["bearing/B1/uz_rel"]).max() < 1e-12
-            assert np.abs(c["bearing/B1/shear_z"]).max() > 1e3
+            # the tied direction carries the deck: shear_z (force on the deck is -shear) = -M a_z
+            Vz, a_z = c["bearing/B1/shear_z"], c["pier/P1/top/az"]
+            assert np.abs(Vz).max() > 1e4
+            assert np.abs(Vz + MD * a_z).max() < 0.01 * np.abs(Vz).max()
         else:
             deck_uz = c["pier/P1/top/uz"] + c["bearing/B1/uz_rel"]
             assert np.abs(deck_uz).max() < 1e-9 and np.abs(c["bearing/B1/shear_z"]).max() < 1e-6

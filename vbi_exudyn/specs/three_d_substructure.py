@@ -60,7 +60,9 @@ class Pier3DSpec:
         and in the y-z plane (about x); needed by flexible piers, and used for
         reference frequencies.
     EA, GJ : float, optional
-        Axial [N] and torsional [N m^2] stiffness (flexible piers).
+        Axial [N] and torsional [N m^2] stiffness (flexible piers). A rigid pier
+        with ``GJ`` gets a linear yaw spring GJ / height at its base; without it
+        the yaw is fixed.
     elements : int
         Column elements (flexible piers).
     damping_ratio : float

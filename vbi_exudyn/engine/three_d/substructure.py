@@ -197,6 +197,7 @@ class BuiltSubstructure3D:
         self.unseated = np.zeros(n, dtype=bool)
         self._max_rel = np.zeros((n, 2))
         self._max_slip = np.zeros(len(fr))
+        self._names = None
 
     # ------------------------------------------------------------------ names
     @property
@@ -224,6 +225,17 @@ class BuiltSubstructure3D:
             u.update({f"{k}/ux_rel": "m", f"{k}/uz_rel": "m", f"{k}/uy_rel": "m", f"{k}/normal_force": "N",
                       f"{k}/shear_x": "N", f"{k}/shear_z": "N", f"{k}/unseated": "1"})
         return u
+
+    def channel_names(self) -> List[str]:
+        """Channel names in the order of :meth:`channel_vector`."""
+        return list(self.channel_units())
+
+    def channel_vector(self, q=None, v=None, a=None) -> np.ndarray:
+        """:meth:`channels_at_step` as an array ordered as :meth:`channel_names` (for a computed recorder row)."""
+        d = self.channels_at_step(q, v, a)
+        if self._names is None:
+            self._names = self.channel_names()
+        return np.array([d[k] for k in self._names])
 
     @staticmethod
     def _hinge_dirs(p: _Pier) -> List[str]:
@@ -435,7 +447,10 @@ def _build_rigid_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int,
     nm = [_cm(mbs, node, c) for c in range(6)]
     for c in range(3):  # the base moves with its ground node
         _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[_cm(mbs, ground_node, c), nm[c]])
-    _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, nm[4]])  # no yaw
+    if p.GJ is not None:  # torsion of the column as a linear yaw spring
+        _add(mbs, eii.CoordinateSpringDamper, markerNumbers=[fixed_marker, nm[4]], stiffness=p.GJ / H, damping=0.0)
+    else:
+        _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, nm[4]])  # no yaw
     pier = _Pier(name=name, spec=p, x=float(x), node=node, body=body, ground_node=ground_node,
                  top_local=(0.0, float(H), 0.0))
     hinge_rows = []

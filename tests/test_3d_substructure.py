@@ -301,6 +301,9 @@ def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
     f_tran = math.sqrt(kx / (_j_base("x") + MD * H**2)) / (2 * math.pi)
     print("fixed bearing:", r.frequencies[:2], f_tran, f_long)
     np.testing.assert_allclose(r.frequencies[:2], sorted([f_long, f_tran]), rtol=0.01)
+    # the lower (transverse, softer hinge about x) mode moves the cap in z, the other in x
+    assert abs(r.top_modes[0, 2]) > 1e3 * abs(r.top_modes[0, 0])
+    assert abs(r.top_modes[1, 0]) > 1e3 * abs(r.top_modes[1, 2])
     # deck on an elastomeric bearing: 2 DOF (cap u = H theta, deck w) per direction
     kbx, kbz = 4.0e7, 9.0e6
     r = run_test_rig(piers={"P1": (pier, 0.0)},
@@ -377,3 +380,106 @@ def test_bad_input_names_field_and_value(make, field, value):
     if value is not None:
         assert ei.value.value == value
         assert repr(value) in str(ei.value)
+
+
+# ------------------------------------------------------------------------------------------------ flexible pier
+EI_L, EI_T, EA_C, GJ_C, M_C = 4.0e10, 9.0e10, 1.0e11, 3.0e10, 5000.0
+
+
+def _cantilever_tip_mass_frequency(EI, m, L, M_tip):
+    """First Euler-Bernoulli cantilever frequency [Hz] with a tip mass: the root of
+    1 + cos(l) cosh(l) + (M / m L) l (cos(l) sinh(l) - sin(l) cosh(l)) = 0 (Blevins), f = l^2 / L^2 sqrt(EI/m) / 2 pi."""
+    from scipy.optimize import brentq
+
+    mu = M_tip / (m * L)
+
+    def ch(l):
+        return 1 + math.cos(l) * math.cosh(l) + mu * l * (math.cos(l) * math.sinh(l) - math.sin(l) * math.cosh(l))
+
+    lam = brentq(ch, 0.05, 1.875104)
+    return lam**2 / L**2 * math.sqrt(EI / m) / (2 * math.pi)
+
+
+def _fe_cantilever_spring_base(EI, m, L, M_tip, k_r, n=40):
+    """First frequency [Hz] of an Euler-Bernoulli column with a rotational base spring k_r and a tip mass,
+    by an independent numpy FE model (Hermite cubic elements, consistent mass)."""
+    import scipy.linalg as sl
+
+    le, N = L / n, 2 * (n + 1)
+    ke = EI / le**3 * np.array([[12, 6 * le, -12, 6 * le], [6 * le, 4 * le**2, -6 * le, 2 * le**2],
+                                [-12, -6 * le, 12, -6 * le], [6 * le, 2 * le**2, -6 * le, 4 * le**2]])
+    me = m * le / 420 * np.array([[156, 22 * le, 54, -13 * le], [22 * le, 4 * le**2, 13 * le, -3 * le**2],
+                                  [54, 13 * le, 156, -22 * le], [-13 * le, -3 * le**2, -22 * le, 4 * le**2]])
+    K, M = np.zeros((N, N)), np.zeros((N, N))
+    for i in range(n):
+        K[2 * i:2 * i + 4, 2 * i:2 * i + 4] += ke
+        M[2 * i:2 * i + 4, 2 * i:2 * i + 4] += me
+    K[1, 1] += k_r
+    M[-2, -2] += M_tip
+    keep = np.arange(1, N)  # base deflection fixed
+    w2 = sl.eigh(K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], eigvals_only=True)
+    return math.sqrt(w2[0]) / (2 * math.pi)
+
+
+def _flexible(**kw):
+    return Pier3DSpec(height=H, mass_per_length=M_C, cap_mass=CAP, kind="flexible", EI_longitudinal=EI_L,
+                      EI_transverse=EI_T, EA=EA_C, GJ=GJ_C, **kw)
+
+
+def test_flexible_pier_cantilever_frequencies():
+    """(4) Flexible (ANCF beam, 16 elements) pier with a cap mass: fixed-base longitudinal and transverse
+    cantilever frequencies vs the closed-form tip-mass cantilever (EI_longitudinal for the mode moving the cap in
+    x, EI_transverse for z), and with elastic base hinges (k about z, k about x) vs an independent Euler-Bernoulli
+    FE model with a rotational base spring; within 1 %. Measured: fixed base +0.03 % / +0.00 %, hinged +0.02 % / +0.00 %."""
+    cases = [(_flexible(), None, None), (_flexible(hinge_x=Elastic(k=5e10), hinge_z=Elastic(k=2e10)), 5e10, 2e10)]
+    for pier, k_x, k_z in cases:
+        r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[], ground_acc={}, dt_record=0.01, dt=0.01,
+                         duration=0.02, frequencies=True)
+        if k_x is None:
+            f_long = _cantilever_tip_mass_frequency(EI_L, M_C, H, CAP)
+            f_tran = _cantilever_tip_mass_frequency(EI_T, M_C, H, CAP)
+        else:
+            f_long = _fe_cantilever_spring_base(EI_L, M_C, H, CAP, k_z)
+            f_tran = _fe_cantilever_spring_base(EI_T, M_C, H, CAP, k_x)
+        print("flexible", "fixed" if k_x is None else "hinged", r.frequencies[:2], f_long, f_tran)
+        np.testing.assert_allclose(r.frequencies[:2], [f_long, f_tran], rtol=0.01)
+        assert abs(r.top_modes[0, 0]) > 1e3 * abs(r.top_modes[0, 2])  # the longitudinal mode moves the cap in x
+        assert abs(r.top_modes[1, 2]) > 1e3 * abs(r.top_modes[1, 0])
+
+
+@pytest.mark.parametrize("axis", ["x", "z"])
+def test_flexible_pier_with_bilinear_hinges_vs_opensees_cantilever(el_centro, axis):
+    """Flexible pier (8 ANCF beam elements, cap mass, 2 % column damping, bilinear base hinges with different
+    laws per direction) under El Centro along x only / z only vs the OpenSeesPy cantilever (dispBeamColumn
+    elastic sections + zero-length Steel01 hinge, tests/reference/opensees_bridge.py::cantilever_pier) with
+    that direction's EI and hinge; peak cap displacement and peak hinge rotation within 1 %.
+    Measured (10 s, dt = 2 ms): x: peak -0.24 %, hinge rotation -0.02 % (ductility 3.3);
+    z: peak +0.003 %, hinge rotation +0.7 % (ductility 1.07)."""
+    from reference.opensees_bridge import cantilever_pier
+
+    dt_rec, ag = el_centro
+    dur, n_el = 10.0, 8
+    ag = ag[: int(dur / dt_rec) + 1]
+    EI, EA = 1.43e10, 9.5e10
+    law_z, law_x = Bilinear(k0=1.3e10, My=8.0e6, b=0.02), Bilinear(k0=2.0e10, My=1.2e7, b=0.02)
+    pier = Pier3DSpec(height=H, mass_per_length=9500.0, cap_mass=CAP, kind="flexible", EI_longitudinal=EI,
+                      EI_transverse=2 * EI, EA=EA, GJ=1e10, hinge_z=law_z, hinge_x=law_x, elements=n_el,
+                      damping_ratio=0.02)
+    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[], ground_acc={axis: ag}, dt_record=dt_rec, dt=DT,
+                     duration=dur)
+    EIk, law, hinge = (EI, law_z, "hinge_z") if axis == "x" else (2 * EI, law_x, "hinge_x")
+    ref = cantilever_pier(H, EIk, EA, 9500.0, CAP, n_el, dict(k0=law.k0, My=law.My, b=law.b), ag, dt_rec, DT, dur,
+                          damping_beta=pier.stiffness_damping_coefficient)
+    u, u_ref = r.channels[f"pier/P1/top/u{axis}_rel"], ref["top_ux"]
+    th, th_ref = r.channels[f"pier/P1/{hinge}/rotation"], ref["hinge_rotation"]
+    e_u = np.abs(u).max() / np.abs(u_ref).max() - 1
+    e_th = np.abs(th).max() / np.abs(th_ref).max() - 1
+    print(f"[flexible {axis}] peak {np.abs(u).max():.6f} vs {np.abs(u_ref).max():.6f} m ({e_u:+.2e}); hinge rotation "
+          f"{np.abs(th).max():.3e} vs {np.abs(th_ref).max():.3e} ({e_th:+.2e}); "
+          f"ductility {r.meta['hinges']['P1'][hinge]['ductility']:.2f}")
+    assert r.meta["hinges"]["P1"][hinge]["ductility"] > 1.0  # the hinge yields
+    assert abs(e_u) < 0.01 and abs(e_th) < 0.01
+    # sign convention: theta_z > 0 moves the cap to -x (as the 2D counter-clockwise rotation), theta_x > 0 to +z
+    k = np.argmax(np.abs(th))
+    assert np.sign(th[k]) == (np.sign(th_ref[k]) if axis == "x" else -np.sign(th_ref[k]))
+    assert np.sign(u[k]) == (-np.sign(th[k]) if axis == "x" else np.sign(th[k]))

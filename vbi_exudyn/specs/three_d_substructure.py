@@ -53,20 +53,26 @@ class Pier3DSpec:
         circular yield surface) acting on both base rotations; excludes
         ``hinge_x`` and ``hinge_z``.
     kind : {'rigid', 'flexible'}
-        ``rigid``: one rigid body rotating about its base hinges.
-        ``flexible`` is reserved for an ANCF column and is not built yet.
+        ``rigid``: one rigid body rotating about its base hinges (yaw on a GJ / height
+        spring, or fixed). ``flexible``: an ANCF beam column (``elements`` linear
+        shear-deformable elements) with the hinges on its base cross-section slopes.
     EI_longitudinal, EI_transverse : float, optional
         Column bending stiffness [N m^2] for bending in the x-y plane (about z)
         and in the y-z plane (about x); needed by flexible piers, and used for
         reference frequencies.
+    GA : float, optional
+        Shear stiffness [N] of a flexible column; default nearly shear-rigid,
+        EI (1.875 / height)^2 / GA = 1e-3 (stiffer values make linear elements lock).
     EA, GJ : float, optional
         Axial [N] and torsional [N m^2] stiffness (flexible piers). A rigid pier
         with ``GJ`` gets a linear yaw spring GJ / height at its base; without it
         the yaw is fixed.
     elements : int
-        Column elements (flexible piers).
+        Column elements (flexible piers): the ANCF beam interpolates linearly,
+        16 give the cantilever frequencies within 0.05 %.
     damping_ratio : float
-        Column damping ratio (flexible piers).
+        Stiffness-proportional damping ratio of a flexible column at its lowest
+        fixed-base cantilever frequency.
     """
 
     height: float
@@ -82,7 +88,8 @@ class Pier3DSpec:
     EI_transverse: Optional[float] = None
     EA: Optional[float] = None
     GJ: Optional[float] = None
-    elements: int = 4
+    GA: Optional[float] = None
+    elements: int = 16
     damping_ratio: float = 0.0
 
     def __post_init__(self):
@@ -106,7 +113,7 @@ class Pier3DSpec:
                                 "must be a vbi_exudyn.hysteresis.biaxial.CircularBilinear")
             if self.hinge_x is not None or self.hinge_z is not None:
                 raise SpecError("pier.biaxial_hinge", self.biaxial_hinge, "excludes hinge_x and hinge_z")
-        for f in ("EI_longitudinal", "EI_transverse", "EA", "GJ"):
+        for f in ("EI_longitudinal", "EI_transverse", "EA", "GJ", "GA"):
             if getattr(self, f) is not None:
                 check_positive(f"pier.{f}", getattr(self, f))
         if int(self.elements) != self.elements or self.elements < 1:
@@ -118,6 +125,26 @@ class Pier3DSpec:
             for f in ("EI_longitudinal", "EI_transverse", "EA", "GJ"):
                 if getattr(self, f) is None:
                     raise SpecError(f"pier.{f}", None, "a flexible pier needs it")
+
+    @property
+    def shear_stiffness(self) -> float:
+        """GA [N] of a flexible column (given, or nearly shear-rigid)."""
+        if self.GA is not None:
+            return float(self.GA)
+        return 1.0e3 * max(self.EI_longitudinal, self.EI_transverse) * (1.875 / self.height) ** 2
+
+    def cantilever_frequencies(self) -> Tuple[float, float]:
+        """Fixed-base cantilever frequencies [Hz] with the cap mass (Rayleigh), (longitudinal, transverse)."""
+        m_eff = self.cap_mass + 0.2357 * self.mass_per_length * self.height
+        return tuple(math.sqrt(3.0 * EI / self.height**3 / m_eff) / (2.0 * math.pi)
+                     for EI in (self.EI_longitudinal, self.EI_transverse))
+
+    @property
+    def stiffness_damping_coefficient(self) -> float:
+        """beta [s] of the column damping C = beta K (flexible piers)."""
+        if self.damping_ratio == 0.0:
+            return 0.0
+        return 2.0 * self.damping_ratio / (2.0 * math.pi * min(self.cantilever_frequencies()))
 
     @property
     def column_mass(self) -> float:

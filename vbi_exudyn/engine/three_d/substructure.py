@@ -96,13 +96,17 @@ class _Pier:
     name: str
     spec: Pier3DSpec
     x: float
-    node: int
-    body: int
+    node: int                   # base node (rigid: the body's node)
+    body: int                   # rigid body, or the top ANCF element (flexible)
     ground_node: int
-    top_local: Tuple[float, float, float]
+    top_local: Tuple[float, float, float]  # top point in the body's local frame (rigid)
     hinge_names: Dict[str, str] = field(default_factory=dict)  # 'hinge_x' -> HingeSet name
     biaxial: Optional["_BiaxialHinge"] = None
-    ltg: np.ndarray = None      # global ODE2 indices of the node's 6 coordinates
+    # hinge rotation = sign * base coordinate: rigid +1 (Tait-Bryan angles), flexible -1 (slope components)
+    hinge_sign: float = 1.0
+    top_node: int = -1          # flexible: the column's top node (its coordinates 0..2 are the cap position)
+    ltg: np.ndarray = None      # global ODE2 indices of the base node's coordinates
+    top_ltg: np.ndarray = None
     ground_ltg: np.ndarray = None
 
 
@@ -120,28 +124,34 @@ class _Bearing:
 class _BiaxialHinge:
     """Coupled circular-yield hinge on the two base rotations of one rigid pier."""
 
-    def __init__(self, mbs, law: hbx.CircularBilinear, node: int):
+    def __init__(self, mbs, law: hbx.CircularBilinear, node: int, n_coords: int = 6, coords=(3, 5), sign: float = 1.0):
         self.law = law
+        self.coords, self.sign = tuple(coords), float(sign)
+        ix, iz = self.coords
         self.state = hbx.biaxial_initial(law, 1)
         self._rows = [0.0] * 6  # committed theta_x, theta_z, r_x, r_z and the constants below
         ke, kb, R = (1.0 - law.b) * law.k0, law.b * law.k0, (1.0 - law.b) * law.My
         rows = self._rows
 
+        sg = self.sign
+
         def force(mbs_, t, itemNumber, q, q_t):
-            thx, thz = q[3], q[5]
+            thx, thz = sg * q[ix], sg * q[iz]
             rx = rows[2] + ke * (thx - rows[0])
             rz = rows[3] + ke * (thz - rows[1])
             nr = (rx * rx + rz * rz) ** 0.5
             if nr > R:
                 rx, rz = rx * R / nr, rz * R / nr
             # generalized forces are on the right-hand side: the hinge moment acts against theta
-            return [0.0, 0.0, 0.0, -(kb * thx + rx), 0.0, -(kb * thz + rz)]
+            f = [0.0] * n_coords
+            f[ix], f[iz] = -sg * (kb * thx + rx), -sg * (kb * thz + rz)
+            return f
 
         # no jacobianUserFunction: with the modified Newton the Jacobian is rarely updated, and a Python
         # consistent tangent measured twice the wall time of the numerical one
         self._uf = force
-        self.obj = _add(mbs, eii.ObjectGenericODE2, nodeNumbers=[node], massMatrix=exu.MatrixContainer(np.zeros((6, 6))),
-                        forceUserFunction=force)
+        self.obj = _add(mbs, eii.ObjectGenericODE2, nodeNumbers=[node],
+                        massMatrix=exu.MatrixContainer(np.zeros((n_coords, n_coords))), forceUserFunction=force)
         self._t: List[float] = []
         self._rec: List[np.ndarray] = []
         self._record(0.0)
@@ -198,6 +208,7 @@ class BuiltSubstructure3D:
         self._max_rel = np.zeros((n, 2))
         self._max_slip = np.zeros(len(fr))
         self._names = None
+        self._static_forces = None  # (shear, normal) of the static stage, see after_static
 
     # ------------------------------------------------------------------ names
     @property
@@ -250,6 +261,8 @@ class BuiltSubstructure3D:
         sd = mbs.systemData
         for p in self.piers:
             p.ltg = np.asarray(list(sd.GetNodeLTGODE2(p.node)), dtype=int)
+            if p.top_node >= 0:
+                p.top_ltg = np.asarray(list(sd.GetNodeLTGODE2(p.top_node)), dtype=int)[:3]
             g = list(sd.GetNodeLTGODE2(p.ground_node))
             p.ground_ltg = np.asarray(g, dtype=int) if g else None
         for b in self.bearings:
@@ -272,10 +285,15 @@ class BuiltSubstructure3D:
         v = np.array([mbs.GetObjectOutput(b.spring, _OV.Velocity) for b in self.bearings], dtype=float)
         return d.reshape(-1, 3), v.reshape(-1, 3)
 
-    def _forces(self, mbs, rel=None):
-        """(shear (n, 2) x/z, normal (n,)) in the channel conventions, from the current state."""
+    def _forces(self, mbs, rel=None, static=False):
+        """(shear (n, 2) x/z, normal (n,)) in the channel conventions, from the current state.
+
+        ``static``: the multipliers come from the static solver, whose sign is opposite to the dynamic one."""
+        if self._steps == 0 and self._static_forces is not None and not static:
+            # before the first dynamic step the state is the static stage's (its multipliers may be stale)
+            return self._static_forces
         d, v = rel if rel is not None else self._rel(mbs)
-        ae = np.asarray(mbs.systemData.GetAECoordinates())
+        ae = np.asarray(mbs.systemData.GetAECoordinates()) * (-1.0 if static else 1.0)
         n = len(self.bearings)
         shear = np.zeros((n, 2))
         normal = np.zeros(n)
@@ -305,14 +323,17 @@ class BuiltSubstructure3D:
 
     # ------------------------------------------------------------------ hooks
     def after_static(self, mbs=None) -> None:
-        """Slip limits mu N from a converged static gravity stage (its multipliers have the opposite sign)."""
+        """Call once after a converged static gravity stage (before the dynamic run).
+
+        Stores the static bearing forces (Exudyn's static multipliers have the opposite sign of the
+        dynamic ones; they are reported until the first dynamic step) and sets the friction limits
+        mu N from them. Without it friction bearings stick during the first step."""
         mbs = mbs or self._mbs
         self._ensure_bound(mbs)
-        if not self._friction:
-            return
-        _, N = self._forces(mbs)
-        N_static = np.array([-N[i] if b.axes[1] else N[i] for i, b in enumerate(self.bearings)])
-        self._set_limits(N_static)
+        self._static_forces = None
+        self._static_forces = self._forces(mbs, static=True)
+        if self._friction:
+            self._set_limits(self._static_forces[1])
 
     def _set_limits(self, N):
         self._limit[:] = list(self._mu * np.maximum(np.asarray(N)[self._fr_rows], 0.0))
@@ -340,7 +361,8 @@ class BuiltSubstructure3D:
             q = np.asarray(mbs.systemData.GetODE2Coordinates())
             for p in self.piers:
                 if p.biaxial is not None:
-                    p.biaxial.commit(q[p.ltg[[3, 5]]], t)
+                    b = p.biaxial
+                    b.commit(b.sign * q[p.ltg[list(b.coords)]], t)
         hr = d[:, [0, 2]]
         self._max_rel = np.maximum(self._max_rel, np.abs(hr))
         seat = np.array([[b.site.support.seat_length or np.inf, b.site.support.seat_width or np.inf]
@@ -358,10 +380,16 @@ class BuiltSubstructure3D:
         self._ensure_bound(mbs)
         out: Dict[str, float] = {}
         qs = np.asarray(mbs.systemData.GetODE2Coordinates())
+        acs = None
         for p in self.piers:
             k = f"pier/{p.name}/top"
-            u = mbs.GetObjectOutputBody(p.body, _OV.Displacement, localPosition=list(p.top_local))
-            acc = mbs.GetObjectOutputBody(p.body, _OV.Acceleration, localPosition=list(p.top_local))
+            if p.top_node >= 0:
+                if acs is None:
+                    acs = np.asarray(mbs.systemData.GetODE2Coordinates_tt())
+                u, acc = qs[p.top_ltg], acs[p.top_ltg]
+            else:
+                u = mbs.GetObjectOutputBody(p.body, _OV.Displacement, localPosition=list(p.top_local))
+                acc = mbs.GetObjectOutputBody(p.body, _OV.Acceleration, localPosition=list(p.top_local))
             ug = qs[p.ground_ltg] if p.ground_ltg is not None else np.zeros(3)
             out[f"{k}/ux"], out[f"{k}/uy"], out[f"{k}/uz"] = float(u[0]), float(u[1]), float(u[2])
             out[f"{k}/ux_rel"], out[f"{k}/uz_rel"] = float(u[0] - ug[0]), float(u[2] - ug[2])
@@ -390,8 +418,9 @@ class BuiltSubstructure3D:
                 res[d] = tuple(float(r[k, c]) for k in range(4))
             return res
         hs = self.hinges
+        sg = np.array([p.hinge_sign, p.hinge_sign, p.hinge_sign, 1.0])  # energy has no sign
         for d, hn in p.hinge_names.items():
-            r = hs._rec[-1][:, hs.index(hn)]
+            r = hs._rec[-1][:, hs.index(hn)] * sg
             res[d] = tuple(float(x) for x in r)
         return res
 
@@ -414,7 +443,8 @@ class BuiltSubstructure3D:
                 hs = self.hinges
                 for d, hn in p.hinge_names.items():
                     law = hs.laws[hs.index(hn)]
-                    dd[d] = {"ductility": hs.ductility(hn), "residual_rotation": float(hs.plastic_rotation(hn)[-1]),
+                    dd[d] = {"ductility": hs.ductility(hn),
+                             "residual_rotation": float(p.hinge_sign * hs.plastic_rotation(hn)[-1]),
                              "yield_rotation": float(law.theta_y),
                              "dissipated_energy": float(hs.dissipated_energy(hn)[-1])}
             hinges[p.name] = dd
@@ -464,6 +494,67 @@ def _build_rigid_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int,
                 hn = f"{name}/{d}"
                 pier.hinge_names[d] = hn
                 hinge_rows.append((law, (fixed_marker, nm[c]), hn))
+    return pier, hinge_rows
+
+
+def _column_section(p: Pier3DSpec) -> "exu.BeamSection":
+    sec = exu.BeamSection()
+    GA = p.shear_stiffness
+    # ANCFBeam order (EA, GA_y, GA_z, GJ, EI_y, EI_z); local y = -x, local z = z: EI_y bends in the y-z plane
+    K = np.diag([p.EA, GA, GA, p.GJ, p.EI_transverse, p.EI_longitudinal])
+    sec.stiffnessMatrix = K
+    sec.dampingMatrix = p.stiffness_damping_coefficient * K
+    # inertia[0, 0] would act as rotary inertia of both bending planes; the torsional inertia is split
+    tj = p.torsional_inertia_per_length
+    sec.inertia = np.diag([0.0, 0.5 * tj, 0.5 * tj])
+    sec.massPerLength = p.mass_per_length
+    return sec
+
+
+def _build_flexible_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int, fixed_marker: int,
+                         deck_level: float, gravity: float) -> Tuple[_Pier, list]:
+    """ANCF beam column (NodePointSlope23: r, r_y, r_z with r_y = -e_x, r_z = e_z, axis e_y).
+
+    A rotation phi_z about z turns r_y into -(cos, sin, 0), so the base slope component r_y,Y = -phi_z;
+    a rotation phi_x about x gives r_z,Y = -phi_x. The hinges act on these two coordinates (sign -1);
+    the other four base slope components (second order in the rotations) and the base position are tied."""
+    H, n = p.height, int(p.elements)
+    sec = _column_section(p)
+    ys = deck_level - H + np.linspace(0.0, H, n + 1)
+    nodes = [_node(mbs, eii.NodePointSlope23, referenceCoordinates=[float(x), float(y), 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+             for y in ys]
+    els = []
+    for k in range(n):
+        els.append(_add(mbs, eii.ObjectANCFBeam, nodeNumbers=[nodes[k], nodes[k + 1]], length=H / n, sectionData=sec))
+        if gravity > 0:
+            mm = mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=els[-1]))
+            mbs.AddLoad(eii.LoadMassProportional(markerNumber=mm, loadVector=[0.0, -gravity, 0.0]))
+    base, top = nodes[0], nodes[-1]
+    for c in range(3):
+        _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[_cm(mbs, ground_node, c), _cm(mbs, base, c)])
+    for c in (3, 5, 6, 8):
+        _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, _cm(mbs, base, c)])
+    # cap: kinetic energy m |r'|^2 / 2 + J_z |r_y'|^2 / 2 + J_x |r_z'|^2 / 2 (so its yaw inertia is J_x + J_z)
+    jx, _, jz = p.cap_inertia
+    if p.cap_mass > 0 or jx > 0 or jz > 0:
+        Mc = np.diag([p.cap_mass] * 3 + [jz] * 3 + [jx] * 3)
+        _add(mbs, eii.ObjectGenericODE2, nodeNumbers=[top], massMatrix=exu.MatrixContainer(Mc))
+        if gravity > 0 and p.cap_mass > 0:
+            mt = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=top))
+            mbs.AddLoad(eii.LoadForceVector(markerNumber=mt, loadVector=[0.0, -p.cap_mass * gravity, 0.0]))
+    pier = _Pier(name=name, spec=p, x=float(x), node=base, body=els[-1], ground_node=ground_node,
+                 top_local=(0.5 * H / n, 0.0, 0.0), hinge_sign=-1.0, top_node=top)
+    hinge_rows = []
+    if p.biaxial_hinge is not None:
+        pier.biaxial = _BiaxialHinge(mbs, p.biaxial_hinge, base, n_coords=9, coords=(7, 4), sign=-1.0)
+    else:
+        for d, law, c in (("hinge_x", p.hinge_x, 7), ("hinge_z", p.hinge_z, 4)):
+            if law is None:
+                _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, _cm(mbs, base, c)])
+            else:
+                hn = f"{name}/{d}"
+                pier.hinge_names[d] = hn
+                hinge_rows.append((law, (fixed_marker, _cm(mbs, base, c)), hn))
     return pier, hinge_rows
 
 
@@ -558,14 +649,13 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
             raise SpecError("piers", pn, "pier names must be non-empty and contain no '/'")
         if not (isinstance(val, tuple) and len(val) == 2 and isinstance(val[0], Pier3DSpec)):
             raise SpecError(f"piers[{pn}]", val, "must be a (Pier3DSpec, x) pair")
-        if val[0].kind == "flexible":
-            raise SpecError(f"piers[{pn}].kind", "flexible", "flexible 3D piers are not built yet; use kind='rigid'")
     fixed = _node(mbs, eii.NodePointGround, referenceCoordinates=[0.0, 0.0, 0.0])
     fixed_marker = _cm(mbs, fixed, 0)
     built: Dict[str, _Pier] = {}
     hinge_rows = []
     for pn, (spec, x) in piers.items():
-        p, rows = _build_rigid_pier(mbs, pn, spec, float(x), int(ground_node_of(pn)), fixed_marker, deck_level, gravity)
+        build = _build_rigid_pier if spec.kind == "rigid" else _build_flexible_pier
+        p, rows = build(mbs, pn, spec, float(x), int(ground_node_of(pn)), fixed_marker, deck_level, gravity)
         built[pn] = p
         hinge_rows += rows
     hinges = None
@@ -578,8 +668,12 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
     for s in sites:
         if s.pier is not None:
             p = built[s.pier]
-            sm = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=p.body,
-                                                          localPosition=[float(s.x - p.x), p.spec.height, float(s.z)])))
+            if p.top_node >= 0:  # top ANCF element: local x along the column (+L/2 at the top), local y = -x
+                le = p.spec.height / p.spec.elements
+                local = [0.5 * le, -float(s.x - p.x), float(s.z)]
+            else:
+                local = [float(s.x - p.x), p.spec.height, float(s.z)]
+            sm = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=p.body, localPosition=local)))
         else:
             sm = _seat_node(mbs, int(ground_node_of(s.name)), (s.x, deck_level, s.z))
         fi = -1
@@ -596,12 +690,14 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
 # ---------------------------------------------------------------------------- test rig
 @dataclass
 class RigResult:
-    """Channels of a :func:`run_test_rig` run: ``time`` (nt,), ``channels`` name -> (nt,), ``meta``."""
+    """Channels of a :func:`run_test_rig` run: ``time`` (nt,), ``channels`` name -> (nt,), ``meta``;
+    with ``frequencies=True`` also the lowest frequencies [Hz] and the first pier's cap motion per mode."""
 
     time: np.ndarray
     channels: Dict[str, np.ndarray]
     meta: dict
     frequencies: Optional[np.ndarray] = None
+    top_modes: Optional[np.ndarray] = None  # (n_modes, 3) cap motion of the first pier per mode
 
 
 def _rig_system(piers, bearings, gravity, deck_level):
@@ -691,14 +787,27 @@ def run_test_rig(*, piers: Mapping[str, Tuple[Pier3DSpec, float]], bearings: Seq
     hooks.post_step.append(record)
     mbs.Assemble()
     sub.bind(mbs)
-    freqs = None
-    if frequencies:
-        vals = mbs.ComputeODE2Eigenvalues(computeComplexEigenvalues=False, useAbsoluteValues=True,
-                                          convert2Frequencies=True)
-        vals = np.sort(np.asarray(vals[0], dtype=float))  # (values, vectors)
-        freqs = vals[vals > 1e-3]
     s = simulation_settings(end_time=duration, n_steps=n_steps, spectral_radius=spectral_radius, rel_tol=rel_tol,
                             abs_tol=1e-10, max_discontinuous_iterations=5)
+    flexible = any(p.top_node >= 0 for p in sub.piers)
+    if flexible:  # massless ANCF cross-section coordinates: the initial accelerations are not computable
+        s.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
+    freqs = top_modes = None
+    if frequencies:
+        # eig(M, K) with the constraints eliminated: copes with the singular ANCF mass matrix
+        from .modal import modes
+
+        freqs, V = modes(mbs, s, 12)
+        keep = freqs > 1e-3
+        freqs, V = freqs[keep], V[:, keep]
+        if sub.piers:
+            p0 = sub.piers[0]
+            # the first pier's cap motion per mode (x, y, z), from the body point or the top node
+            idx = p0.top_ltg if p0.top_node >= 0 else None
+            if idx is not None:
+                top_modes = V[idx].T
+            else:
+                top_modes = _rigid_top_modes(V, p0)
     if newmark:
         ga = s.timeIntegration.generalizedAlpha
         ga.useNewmark, ga.newmarkBeta, ga.newmarkGamma, ga.useIndex2Constraints = True, 0.25, 0.5, False
@@ -711,5 +820,13 @@ def run_test_rig(*, piers: Mapping[str, Tuple[Pier3DSpec, float]], bearings: Seq
     mbs.SolveDynamic(s)
     names = list(rec[0].keys())
     channels = {k: np.array([r[k] for r in rec]) for k in names}
-    return RigResult(time=np.array(rec_t), channels=channels, meta=sub.meta(), frequencies=freqs)
+    return RigResult(time=np.array(rec_t), channels=channels, meta=sub.meta(), frequencies=freqs, top_modes=top_modes)
+
+
+def _rigid_top_modes(V, p: _Pier) -> np.ndarray:
+    """Linearised cap displacement (x, y, z) per mode of a rigid pier: base + theta x r_top."""
+    r = np.array(p.top_local)
+    u = V[p.ltg[:3]].T.copy()
+    th = V[p.ltg[3:6]].T
+    return u + np.cross(th, r)
 

@@ -166,20 +166,21 @@ def test_coupled_circular_hinge_45_degrees_is_the_1d_law_along_the_diagonal(el_c
 MU, M_BLOCK, STICK = 0.1, 5.0e4, 1e-6
 
 
-def _rigid_plastic_block_2d(t, ag_x, ag_z, mu, g, h):
+def _rigid_plastic_block_2d(t, ag_x, ag_z, mu, g, h, ag_y=None):
     """Slip (x, z) of a rigid block on a circular Coulomb surface under ground acceleration.
 
-    Moreau time stepping with step h: v_tr = v - a_g h; the friction impulse is bounded by mu g h, so
-    v = 0 if |v_tr| <= mu g h, else v = v_tr (1 - mu g h / |v_tr|); s += v h. First order in h, no
-    elastic stick phase; independent of the engine's elastic-plastic return mapping."""
+    Moreau time stepping with step h: v_tr = v - a_g h; the friction impulse is bounded by mu (g + a_gy) h, so
+    v = 0 if |v_tr| <= mu (g + a_gy) h, else v = v_tr (1 - mu (g + a_gy) h / |v_tr|); s += v h. First order
+    in h, no elastic stick phase; independent of the engine's elastic-plastic return mapping."""
     tt = np.arange(0.0, t[-1] + 0.5 * h, h)
     ax, az = np.interp(tt, t, ag_x), np.interp(tt, t, ag_z)
+    ay = np.interp(tt, t, ag_y) if ag_y is not None else np.zeros_like(tt)
     s = np.zeros((tt.size, 2))
     vx = vz = 0.0
     sx = sz = 0.0
-    lim = mu * g * h
     for i in range(1, tt.size):
         am_x, am_z = 0.5 * (ax[i - 1] + ax[i]), 0.5 * (az[i - 1] + az[i])
+        lim = mu * (g + 0.5 * (ay[i - 1] + ay[i])) * h
         wx, wz = vx - am_x * h, vz - am_z * h
         nw = math.hypot(wx, wz)
         if nw <= lim:
@@ -236,6 +237,46 @@ def test_friction_block_bidirectional_vs_rigid_plastic_2d():
     meta = r.meta["friction"]["F1"]
     assert meta["max_slip"] == pytest.approx(np.hypot(*s.T).max(), rel=0.02)
     assert meta["dissipated_energy"] > 0
+
+
+def test_friction_block_with_vertical_excitation_uses_mu_n_of_t():
+    """(3b) The same block with a vertical ground acceleration 0.3 g sin(2 pi 1.7 t): the bearing's normal force
+    is M (g + a_gy) and the slip limit follows mu N(t) (taken from the last converged step). Reference: the
+    rigid-plastic block with mu (g + a_gy). Slip path within 2 % of its peak; while sliding |V| = mu N within 1 %,
+    and exactly (1e-5) mu N of the previous converged step. Measured: path deviation 2.0e-3 of the peak;
+    N / M (g + a_gy) - 1 below 1.8e-3; |V| / mu N in [0.995, 1.003] (the one-step lag of N at dt = 0.5 ms)."""
+    dt_rec, T = 0.005, 4.0
+    t = np.arange(0.0, T + 1.0, dt_rec)
+    ramp = np.minimum(t / 0.5, 1.0)
+    ax = 2.0 * MU * G * np.sin(2 * np.pi * t) * ramp
+    az = 1.5 * MU * G * np.sin(2 * np.pi * 0.7 * t + 0.5) * ramp
+    ay = 0.3 * G * np.sin(2 * np.pi * 1.7 * t) * ramp
+    k_stick = MU * M_BLOCK * G / STICK
+    r = run_test_rig(piers={}, bearings=[("F1", friction_bearing_3d(mu=MU, k_stick=k_stick), 0.0, 0.0, None, M_BLOCK)],
+                     ground_acc={"x": ax, "y": ay, "z": az}, dt_record=dt_rec, dt=5e-4, duration=T, gravity=G,
+                     newmark=False)
+    c = r.channels
+    s = np.column_stack([c["bearing/F1/ux_rel"], c["bearing/F1/uz_rel"]])
+    tt, s_ref = _rigid_plastic_block_2d(t, ax, az, MU, G, 2e-5, ag_y=ay)
+    ref = np.column_stack([np.interp(r.time, tt, s_ref[:, 0]), np.interp(r.time, tt, s_ref[:, 1])])
+    peak = np.abs(np.hypot(*s_ref.T)).max()
+    dev = np.hypot(*(s - ref).T).max() / peak
+    N = c["bearing/F1/normal_force"]
+    N_ref = M_BLOCK * (G + np.interp(r.time, t, ay))
+    V = np.column_stack([c["bearing/F1/shear_x"], c["bearing/F1/shear_z"]])
+    speed = np.hypot(*np.gradient(s, r.time, axis=0).T)
+    sliding = np.convolve(speed > 2e-2, np.ones(5), "same") == 5
+    sliding[0] = False
+    ratio = np.hypot(*V[sliding].T) / (MU * N[sliding])
+    # the limit of a step is mu N of the previous converged step (one sample here)
+    ratio_prev = np.hypot(*V[sliding].T) / (MU * np.roll(N, 1)[sliding])
+    print(f"vertical: path deviation {dev:.2e} of the peak {peak:.4f} m; N/N_ref - 1 max {np.abs(N / N_ref - 1).max():.2e}; "
+          f"|V|/muN in [{ratio.min():.5f}, {ratio.max():.5f}], vs the previous step's N "
+          f"[{ratio_prev.min():.7f}, {ratio_prev.max():.7f}]")
+    assert np.abs(N / N_ref - 1).max() < 0.01
+    assert dev < 0.02
+    np.testing.assert_allclose(ratio, 1.0, atol=1e-2)
+    np.testing.assert_allclose(ratio_prev, 1.0, atol=1e-5)
 
 
 def test_friction_law_reference_trial_commit():
@@ -330,14 +371,20 @@ def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
 def test_movable_bearing_free_direction_carries_nothing():
     """A movable bearing free in x: the deck mass stays at rest in x (no force can reach it: exact), follows
     the cap in z (uz_rel = 0), its shear_x is zero and shear_z = -M_deck a_z (Newton, within 1 % of the peak).
-    Free in x and z: at rest in both."""
+    Free in x and z: at rest in both. A relative displacement beyond the seat length flags unseating."""
     t = np.arange(0.0, 2.0, 0.01)
     a = 2.0 * np.sin(2 * np.pi * 1.3 * t)
     for free in ("x", "xz"):
+        seat = 0.02
         r = run_test_rig(piers={"P1": (_pier(), 0.0)},
-                         bearings=[("B1", movable_bearing_3d(free=free), 0.0, 0.0, "P1", MD)],
+                         bearings=[("B1", movable_bearing_3d(free=free, seat_length=seat), 0.0, 0.0, "P1", MD)],
                          ground_acc={"x": a, "z": a}, dt_record=0.01, dt=0.005, duration=1.9)
         c = r.channels
+        # unseating: flagged from the first sample whose longitudinal relative displacement passes the seat
+        over = np.maximum.accumulate(np.abs(c["bearing/B1/ux_rel"]) > seat)
+        assert over.any() and not over.all()
+        np.testing.assert_array_equal(c["bearing/B1/unseated"], over.astype(float))
+        assert r.meta["unseated_bearings"] == ["B1"]
         deck_ux = c["pier/P1/top/ux"] + c["bearing/B1/ux_rel"]  # absolute deck displacement
         assert np.abs(c["pier/P1/top/ux_rel"]).max() > 1e-3
         assert np.abs(deck_ux).max() < 1e-9 and np.abs(c["bearing/B1/shear_x"]).max() < 1e-6

@@ -523,12 +523,16 @@ def _build_flexible_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: i
     ys = deck_level - H + np.linspace(0.0, H, n + 1)
     nodes = [_node(mbs, eii.NodePointSlope23, referenceCoordinates=[float(x), float(y), 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0])
              for y in ys]
-    els = []
-    for k in range(n):
-        els.append(_add(mbs, eii.ObjectANCFBeam, nodeNumbers=[nodes[k], nodes[k + 1]], length=H / n, sectionData=sec))
-        if gravity > 0:
-            mm = mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=els[-1]))
-            mbs.AddLoad(eii.LoadMassProportional(markerNumber=mm, loadVector=[0.0, -gravity, 0.0]))
+    els = [_add(mbs, eii.ObjectANCFBeam, nodeNumbers=[nodes[k], nodes[k + 1]], length=H / n, sectionData=sec)
+           for k in range(n)]
+    if gravity > 0:
+        # the consistent load of the linear elements: half an element's weight on each of its nodes
+        # (LoadMassProportional on an ANCFBeam's MarkerBodyMass was measured to misplace the load along the beam)
+        w = p.mass_per_length * H / n * gravity
+        for k, nd in enumerate(nodes):
+            share = 0.5 if k in (0, n) else 1.0
+            mbs.AddLoad(eii.LoadForceVector(markerNumber=int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=nd))),
+                                            loadVector=[0.0, -share * w, 0.0]))
     base, top = nodes[0], nodes[-1]
     for c in range(3):
         _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[_cm(mbs, ground_node, c), _cm(mbs, base, c)])

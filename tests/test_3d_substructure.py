@@ -530,3 +530,18 @@ def test_flexible_pier_with_bilinear_hinges_vs_opensees_cantilever(el_centro, ax
     k = np.argmax(np.abs(th))
     assert np.sign(th[k]) == (np.sign(th_ref[k]) if axis == "x" else -np.sign(th_ref[k]))
     assert np.sign(u[k]) == (-np.sign(th[k]) if axis == "x" else np.sign(th[k]))
+
+
+def test_flexible_pier_gravity_shortening_closed_form():
+    """Static gravity stage of a flexible pier carrying a deck mass on a fixed bearing: the cap settles by the
+    axial shortening (W_top H + m g H^2 / 2) / EA (closed form, no bending); the bearing carries the deck weight.
+    Measured: agreement to 1e-7 relative (consistent nodal loads of the linear elements are exact at the nodes)."""
+    r = run_test_rig(piers={"P1": (_flexible(hinge_x=LAW_X, hinge_z=LAW_Z), 0.0)},
+                     bearings=[("B1", fixed_bearing_3d(), 0.0, 0.0, "P1", MD)], ground_acc={}, dt_record=0.01,
+                     dt=0.005, duration=0.01, gravity=G, rel_tol=1e-8)  # 1e-10 stagnates on the prestressed column
+    uy = r.channels["pier/P1/top/uy"][0]
+    expected = -((CAP + MD) * G * H + M_C * G * H**2 / 2) / EA_C
+    print(f"gravity shortening {uy:.6e} vs {expected:.6e} m")
+    assert uy == pytest.approx(expected, rel=0.01)
+    assert r.channels["bearing/B1/normal_force"][0] == pytest.approx(MD * G, rel=1e-9)
+    assert abs(r.channels["pier/P1/top/ux"][0]) < 1e-9 and abs(r.channels["pier/P1/top/uz"][0]) < 1e-9

@@ -121,6 +121,22 @@ def test_rigid_pier_one_direction_vs_opensees_sdof(el_centro, axis):
     assert np.abs(c[f"bearing/B1/u{axis}_rel"]).max() < 1e-12
 
 
+def test_takeda_hinge_in_3d_follows_the_numpy_law(el_centro):
+    """Any 2D hinge law works per direction: a modified-Takeda transverse hinge (moment about x) under El Centro
+    along z; the recorded moment equals the numpy Takeda reference driven by the recorded rotations
+    (the engine commits once per converged step), to 1e-9 My. Measured: bit-identical (ductility 2.73)."""
+    from vbi_exudyn.hysteresis import Takeda
+
+    dt_rec, ag = el_centro
+    law = Takeda(k0=LAW_X.k0, My=LAW_X.My, b=0.02)
+    r = _rig({"z": ag}, dt_rec, pier=_pier(hinge_x=law), duration=8.0)
+    th, m = r.channels["pier/P1/hinge_x/rotation"], r.channels["pier/P1/hinge_x/moment"]
+    dev = np.abs(m - hb.response(law, th)).max() / law.My
+    print(f"Takeda: ductility {r.meta['hinges']['P1']['hinge_x']['ductility']:.2f}, max |M - M_ref| {dev:.1e} My")
+    assert r.meta["hinges"]["P1"]["hinge_x"]["ductility"] > 1.5
+    assert dev < 1e-9
+
+
 def test_rigid_pier_45_degrees_uncoupled_hinges_superpose(el_centro):
     """(2) The record at 45 deg (a cos45 in x, a sin45 in z) with two uncoupled bilinear hinges equals the two
     1D OpenSees SDOF responses to the components, within 1 % of the peak. Superposition holds only because
@@ -332,7 +348,8 @@ def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
     """(4) Longitudinal and transverse frequencies of the rigid pier with the deck on a fixed bearing vs the
     SDOF sqrt(k / (J_base + M_deck H^2)) (different hinge stiffness and cap inertia per direction), and with the
     deck on an elastomeric bearing (kx != kz) vs the closed-form 2-DOF eigenvalues; within 1 %.
-    With the column's GJ the yaw frequency is sqrt(GJ / H / J_y).
+    With the column's GJ the yaw frequency is sqrt(GJ / H / J_y); deck masses on eccentric bearings add their
+    rigid-body inertia about the base axes.
     Measured: agreement to 1e-12 relative (1.5442 / 1.9874 Hz; 0.9203 / 1.5732 / 2.9356 / 4.6351 Hz)."""
     kx, kz = 3.0e9, 5.0e9  # hinge stiffness about x (transverse), about z (longitudinal)
     pier = _pier(hinge_x=Elastic(k=kx), hinge_z=Elastic(k=kz))
@@ -366,6 +383,16 @@ def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
     f_yaw = math.sqrt(GJ / H / (tipl * H + J_CAP[1])) / (2 * math.pi)
     print("yaw:", r.frequencies[:3], f_yaw)
     np.testing.assert_allclose(r.frequencies[:3], sorted([f_long, f_tran, f_yaw]), rtol=0.01)
+    # two deck masses on eccentric fixed bearings at z = +-b on the cap: they rotate with the cap, adding
+    # 2 M (H^2 + b^2) about x, 2 M H^2 about z and 2 M b^2 about the column axis
+    b = 1.5
+    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[("L", fixed_bearing_3d(), 0.0, -b, "P1", MD / 2),
+                                                          ("R", fixed_bearing_3d(), 0.0, b, "P1", MD / 2)],
+                     ground_acc={}, dt_record=0.01, dt=0.01, duration=0.02, frequencies=True)
+    f_tran_e = math.sqrt(kx / (_j_base("x") + MD * (H**2 + b**2))) / (2 * math.pi)
+    f_yaw_e = math.sqrt(GJ / H / (tipl * H + J_CAP[1] + MD * b**2)) / (2 * math.pi)
+    print("eccentric:", r.frequencies[:3], f_tran_e, f_long, f_yaw_e)
+    np.testing.assert_allclose(r.frequencies[:3], sorted([f_long, f_tran_e, f_yaw_e]), rtol=0.01)
 
 
 def test_movable_bearing_free_direction_carries_nothing():

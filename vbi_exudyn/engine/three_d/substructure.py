@@ -280,8 +280,11 @@ class BuiltSubstructure3D:
             self.bind(mbs)
 
     # ------------------------------------------------------------------ forces
-    def _rel(self, mbs):
+    def _rel(self, mbs, velocity: bool = True):
+        """Relative displacement and velocity (deck minus support point), (n, 3) each."""
         d = np.array([mbs.GetObjectOutput(b.spring, _OV.Displacement) for b in self.bearings], dtype=float)
+        if not velocity:
+            return d.reshape(-1, 3), None
         v = np.array([mbs.GetObjectOutput(b.spring, _OV.Velocity) for b in self.bearings], dtype=float)
         return d.reshape(-1, 3), v.reshape(-1, 3)
 
@@ -349,7 +352,7 @@ class BuiltSubstructure3D:
         if self._t_last is not None and t > self._t_last:
             self._steps += 1
         self._t_last = t
-        d, _ = self._rel(mbs)
+        d, _ = self._rel(mbs, velocity=False)
         if self._friction:
             ifr = [b.friction_index for b in self._friction]
             self.friction_state = hbx.friction_commit(self.friction_state, d[ifr][:, [0, 2]], self._k,

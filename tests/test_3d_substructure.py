@@ -572,3 +572,36 @@ def test_flexible_pier_gravity_shortening_closed_form():
     assert uy == pytest.approx(expected, rel=0.01)
     assert r.channels["bearing/B1/normal_force"][0] == pytest.approx(MD * G, rel=1e-9)
     assert abs(r.channels["pier/P1/top/ux"][0]) < 1e-9 and abs(r.channels["pier/P1/top/uz"][0]) < 1e-9
+
+
+def test_flexible_pier_coupled_hinge_45_degrees_vs_opensees_cantilever(el_centro):
+    """A flexible pier with equal EI in both planes and a coupled CircularBilinear base hinge under the full
+    El Centro record along the 45 deg diagonal moves on the diagonal; its diagonal cap displacement and
+    resultant hinge rotation equal the OpenSees cantilever (Steel01 hinge with the same k0, My, b) under the
+    full record, within 1 %. Measured (8 s): peak -0.24 %, hinge rotation -0.07 % (resultant ductility 3.3),
+    off-diagonal motion 1e-7 of the peak."""
+    from reference.opensees_bridge import cantilever_pier
+
+    dt_rec, ag = el_centro
+    dur, n_el, EI, EA = 8.0, 8, 1.43e10, 9.5e10
+    ag = ag[: int(dur / dt_rec) + 1]
+    law = hbx.CircularBilinear(k0=1.3e10, My=8.0e6, b=0.02)
+    pier = Pier3DSpec(height=H, mass_per_length=9500.0, cap_mass=CAP, kind="flexible", EI_longitudinal=EI,
+                      EI_transverse=EI, EA=EA, GJ=1e10, biaxial_hinge=law, elements=n_el, damping_ratio=0.02)
+    c45 = math.cos(math.pi / 4)
+    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[], ground_acc={"x": c45 * ag, "z": c45 * ag},
+                     dt_record=dt_rec, dt=DT, duration=dur)
+    ref = cantilever_pier(H, EI, EA, 9500.0, CAP, n_el, dict(k0=law.k0, My=law.My, b=law.b), ag, dt_rec, DT, dur,
+                          damping_beta=pier.stiffness_damping_coefficient)
+    c = r.channels
+    ux, uz = c["pier/P1/top/ux_rel"], c["pier/P1/top/uz_rel"]
+    diag = (ux + uz) / math.sqrt(2.0)
+    th = np.hypot(c["pier/P1/hinge_x/rotation"], c["pier/P1/hinge_z/rotation"])
+    e_u = np.abs(diag).max() / np.abs(ref["top_ux"]).max() - 1
+    e_th = th.max() / np.abs(ref["hinge_rotation"]).max() - 1
+    print(f"[flexible coupled 45 deg] peak {np.abs(diag).max():.6f} vs {np.abs(ref['top_ux']).max():.6f} m ({e_u:+.2e}); "
+          f"hinge rotation ({e_th:+.2e}); off-diagonal {np.abs(ux - uz).max():.1e} m; "
+          f"resultant ductility {r.meta['hinges']['P1']['resultant_ductility']:.2f}")
+    assert r.meta["hinges"]["P1"]["resultant_ductility"] > 1.5
+    assert abs(e_u) < 0.01 and abs(e_th) < 0.01
+    assert np.abs(ux - uz).max() < 1e-3 * np.abs(diag).max()

@@ -1,15 +1,17 @@
 """Moving tyre contacts on the 3D deck (the 2D "moving marker" pattern, per wheel).
 
-Every wheel has one ``MarkerBodyPosition`` + ``CartesianSpringDamper`` per deck element it can
-reach (and one on each approach road's ground node). PreStep moves the marker of the element
+Every wheel has one ``MarkerBodyPosition`` per deck element it can reach (and the ground node of
+each approach road) with its tyre connectors, inactive. PreStep moves the marker of the element
 under the wheel to the contact point at the step's end time -- at the wheel's lateral position
-``z_ref + slip_z`` on the (eccentric) deck cross-section -- and switches that connector on.
-The tyre is the built-in spring-damper: x longitudinal, y vertical (radial), z lateral.
+``z_ref + slip_z`` on the (eccentric) deck cross-section -- and switches its connectors on.
+A wheel with unsprung mass has two built-in spring-dampers: vertical (deck point - wheel node)
+and horizontal (deck point - body point at road level under the wheel, x longitudinal, z
+lateral); a wheel without unsprung mass has one with all three directions.
 
 PostNewton works on the converged step: unilateral active set (lift-off when the contact force
 becomes tensile, landing on penetration) and the combined tyre friction limit
-|(F_x, F_z)| <= mu N (return mapping: the excess moves the contact point, i.e. the spring
-offset / marker position, and the step is repeated). Forces are read from the connectors.
+|(F_x, F_z)| <= mu N (return mapping of the elastic horizontal force: the excess moves the
+contact point, i.e. the spring offset / marker position, and the step is repeated).
 
 Connector convention: f = k (p1 - p0 - offset) + d (v1 - v0) acts as -f on the vehicle
 (marker 1); the contact force is compression positive, N = -f_y.
@@ -27,6 +29,8 @@ from .vehicles import BuiltVehicle3D, axle_offsets
 
 TENSION_TOL = 1.0e-9
 PENETRATION_TOL = 1.0e-9
+#: relative overshoot of the friction limit accepted on a converged step
+FRICTION_TOL = 1.0e-4
 ROAD, ROAD_EXIT = -1, -3
 MARGIN = 1.0  # [m] of deck around each wheel's travel that gets connectors
 
@@ -50,9 +54,10 @@ class ContactSet3D:
             offs = axle_offsets(p)
             xf, vf = p.front_axle_x(t_grid, self.L)
             for w in bv.wheels:
-                rows.append(dict(iv=iv, w=w, off=offs[w.axle], x=xf + offs[w.axle]))
+                rows.append(dict(iv=iv, w=w, off=offs[w.axle], x=xf + offs[w.axle], v=vf))
         self.n = n = len(rows)
         self.x_table = np.array([r["x"] for r in rows]).T.copy() if rows else np.zeros((n_out, 0))
+        self.v_table = np.array([r["v"] for r in rows]).T.copy() if rows else np.zeros((n_out, 0))
         self.offset = np.array([r["off"] for r in rows])
         self.wheels = [r["w"] for r in rows]
         self.vehicle_index = np.array([r["iv"] for r in rows], dtype=int)
@@ -61,6 +66,13 @@ class ContactSet3D:
         self.mu = np.array([w.mu for w in self.wheels])
         self.h = np.array([w.contact_height for w in self.wheels])
         self.z_ref = np.array([w.z_ref for w in self.wheels])
+        self.split = np.array([not w.on_body for w in self.wheels], dtype=bool)
+        # a longitudinal tyre damper sees the travel speed (the contact point moves over material
+        # points): explicit load pairs c_x v cancel that, as in 2D
+        self.cx = np.array([w.c[0] for w in self.wheels]) if n else np.zeros(0)
+        self.has_cx = bool(np.any(self.cx > 0))
+        self.vehicle_load = [int(mbs.AddLoad(eii.LoadForceVector(markerNumber=w.horizontal_marker, loadVector=[0.0, 0.0, 0.0])))
+                             if self.has_cx else -1 for w in self.wheels]
         self.slip = np.zeros((n, 2))  # committed tyre slip (x, z) [m]
         self.conn = []
         ne = len(deck.elements)
@@ -73,40 +85,65 @@ class ContactSet3D:
                 e_hi, _ = deck.locate(np.array([min(hi, self.L)]))
                 for e in range(int(e_lo[0]), min(int(e_hi[0]), ne - 1) + 1):
                     m = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=deck.elements[e], localPosition=[0.0, 0.0, w.z_ref])))
-                    table[e] = (m, self._connector(mbs, m, w, [0.0, w.contact_height, 0.0]))
-            if r["x"].min() < 0.0:
-                table[ROAD] = (approach.position_marker, self._connector(mbs, approach.position_marker, w, [0.0, w.contact_height, w.z_ref]))
-            if r["x"].max() > self.L:
-                table[ROAD_EXIT] = (exit_.position_marker, self._connector(mbs, exit_.position_marker, w, [0.0, w.contact_height, w.z_ref]))
+                    table[e] = (m,) + self._connectors(mbs, m, w) + (self._load(mbs, m),)
+            for code, gr, used in ((ROAD, approach, r["x"].min() < 0.0), (ROAD_EXIT, exit_, r["x"].max() > self.L)):
+                if used:
+                    # a moving marker on the ground body, like on the deck (a fixed marker with a moving
+                    # spring offset made Newton stagnate for wheels with unsprung mass, measured)
+                    m = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=gr.body, localPosition=[0.0, 0.0, w.z_ref])))
+                    table[code] = (m,) + self._connectors(mbs, m, w) + (self._load(mbs, m),)
             self.conn.append(table)
         self.location = np.full(n, -2, dtype=int)
         self.active = [None] * n
         self.in_contact = np.ones(n, dtype=bool)
         self.flips = np.zeros(n, dtype=int)
         self.x = np.zeros(n)
+        self.v = np.zeros(n)
         self.switches = 0
         self.lift_events = 0
         self.slide_events = 0
 
-    @staticmethod
-    def _connector(mbs, m0, w, offset):
-        return int(mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
-            markerNumbers=[m0, w.contact_marker], stiffness=w.k.tolist(), damping=w.c.tolist(), offset=offset,
-            activeConnector=False, visualization=eii.VObjectConnectorCartesianSpringDamper(show=False))))
+    def _load(self, mbs, m0) -> int:
+        return int(mbs.AddLoad(eii.LoadForceVector(markerNumber=m0, loadVector=[0.0, 0.0, 0.0]))) if self.has_cx else -1
 
-    def travel(self, t: float) -> np.ndarray:
+    @staticmethod
+    def _connectors(mbs, m0, w):
+        """(vertical connector, horizontal connector); the same one for a wheel without unsprung mass."""
+        def add(marker, k, c):
+            return int(mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[m0, marker], stiffness=list(map(float, k)), damping=list(map(float, c)),
+                offset=[0.0, 0.0, 0.0], activeConnector=False,
+                visualization=eii.VObjectConnectorCartesianSpringDamper(show=False))))
+        if w.on_body:
+            c = add(w.contact_marker, w.k, w.c)
+            return c, c
+        mask_v, mask_h = np.array([0.0, 1.0, 0.0]), np.array([1.0, 0.0, 1.0])
+        return add(w.contact_marker, w.k * mask_v, w.c * mask_v), add(w.horizontal_marker, w.k * mask_h, w.c * mask_h)
+
+    def travel(self, t: float):
+        """Contact x [m] and travel velocity [m/s] of every wheel at time t."""
         k = int(round(t / self.dt))
         if abs(k * self.dt - t) <= 1e-9 * self.dt and k < len(self.x_table):
-            return self.x_table[k]
-        x = np.empty(self.n)
+            return self.x_table[k], self.v_table[k]
+        x, v = np.empty(self.n), np.empty(self.n)
         for c in range(self.n):
             bv = self.vehicles[self.vehicle_index[c]]
-            xf, _ = bv.placement.front_axle_x(np.array([t]), self.L)
-            x[c] = xf[0] + self.offset[c]
-        return x
+            xf, vf = bv.placement.front_axle_x(np.array([t]), self.L)
+            x[c], v[c] = xf[0] + self.offset[c], vf[0]
+        return x, v
+
+    def _switch(self, mbs, c, on: bool):
+        _, cv, ch, ld = self.active[c]
+        mbs.SetObjectParameter(cv, "activeConnector", on)
+        if ch != cv:
+            mbs.SetObjectParameter(ch, "activeConnector", on)
+        if self.has_cx:
+            f = float(self.cx[c] * self.v[c]) if on else 0.0
+            mbs.SetLoadParameter(ld, "loadVector", [-f, 0.0, 0.0])
+            mbs.SetLoadParameter(self.vehicle_load[c], "loadVector", [f, 0.0, 0.0])
 
     def place(self, mbs, t_next: float) -> None:
-        x = self.travel(t_next)
+        x, self.v = self.travel(t_next)
         self.x = x
         self.flips[:] = 0
         on = (x >= 0.0) & (x <= self.L)
@@ -117,51 +154,67 @@ class ContactSet3D:
                 if loc[c] not in self.conn[c]:
                     raise RuntimeError(f"{self.names[c]}: no connector prepared at location {loc[c]} (x = {x[c]:.3f} m)")
                 if self.active[c] is not None:
-                    mbs.SetObjectParameter(self.active[c][1], "activeConnector", False)
+                    self._switch(mbs, c, False)
                 self.active[c] = self.conn[c][loc[c]]
                 self.location[c] = loc[c]
                 if self.in_contact[c]:
-                    mbs.SetObjectParameter(self.active[c][1], "activeConnector", True)
+                    self._switch(mbs, c, True)
+            elif self.has_cx and self.in_contact[c]:
+                self._switch(mbs, c, True)  # the travel speed may change
             self._set_position(mbs, c, xi[c] if loc[c] >= 0 else None)
 
     def _set_position(self, mbs, c, xi):
-        m0, conn = self.active[c]
+        """Move wheel c's road marker to the contact point (deck: local coordinate ``xi`` from the
+        element start; road: ``xi`` None, the global x) and set the slip offsets."""
+        m0, cv, ch, _ = self.active[c]
         sx, sz = self.slip[c]
-        if xi is None:  # road: the ground node is the origin of the contact point
-            mbs.SetObjectParameter(conn, "offset", [float(self.x[c] + sx), float(self.h[c]), float(self.z_ref[c] + sz)])
-        else:
+        z = float(self.z_ref[c] + sz)
+        if xi is not None:
             le = self.deck.element_length[self.location[c]]
-            mbs.SetMarkerParameter(m0, "localPosition", [float(xi - 0.5 * le), 0.0, float(self.z_ref[c] + sz)])
-            mbs.SetObjectParameter(conn, "offset", [float(sx), float(self.h[c]), 0.0])
+            mbs.SetMarkerParameter(m0, "localPosition", [float(xi - 0.5 * le), 0.0, z])
+        else:
+            mbs.SetMarkerParameter(m0, "localPosition", [float(self.x[c]), 0.0, z])
+        mbs.SetObjectParameter(cv, "offset", [float(sx), float(self.h[c]), 0.0])
+        if ch != cv:
+            mbs.SetObjectParameter(ch, "offset", [float(sx), 0.0, 0.0])
 
     # ------------------------------------------------------------------ forces
     def forces(self, mbs) -> np.ndarray:
-        """Connector forces f (n, 3) in the connector convention (0 for airborne wheels)."""
+        """Tyre forces f (n, 3) in the connector convention (0 for airborne wheels)."""
         f = np.zeros((self.n, 3))
         for c in range(self.n):
             if self.in_contact[c]:
-                f[c] = mbs.GetObjectOutput(self.active[c][1], _FORCE)
+                _, cv, ch, _ = self.active[c]
+                fv = mbs.GetObjectOutput(cv, _FORCE)
+                if ch == cv:
+                    f[c] = fv
+                else:
+                    fh = mbs.GetObjectOutput(ch, _FORCE)
+                    f[c] = (fh[0], fv[1], fh[2])
         return f
 
     def normal_forces(self, mbs) -> np.ndarray:
-        return -self.forces(mbs)[:, 1]
+        N = np.zeros(self.n)
+        for c in np.flatnonzero(self.in_contact):
+            N[c] = -mbs.GetObjectOutput(self.active[c][1], _FORCE)[1]
+        return N
 
     def penetration(self, mbs, c) -> float:
-        m0, conn = self.active[c]
-        p0 = np.asarray(mbs.GetMarkerOutput(m0, _POS))
-        p1 = np.asarray(mbs.GetMarkerOutput(self.wheels[c].contact_marker, _POS))
+        m0 = self.active[c][0]
+        p0 = mbs.GetMarkerOutput(m0, _POS)
+        p1 = mbs.GetMarkerOutput(self.wheels[c].contact_marker, _POS)
         return float(self.h[c] - (p1[1] - p0[1]))
 
     def contact_z(self, mbs) -> np.ndarray:
-        return np.array([mbs.GetMarkerOutput(w.contact_marker, _POS)[2] for w in self.wheels])
+        """Absolute z of each tyre's contact point on the vehicle side [m]."""
+        return np.array([mbs.GetMarkerOutput(w.horizontal_marker, _POS)[2] for w in self.wheels])
 
     def deck_point_z(self, mbs) -> np.ndarray:
         """Lateral displacement of the road surface under each wheel [m]."""
         out = np.zeros(self.n)
         for c in range(self.n):
-            m0, _ = self.active[c]
-            p0 = mbs.GetMarkerOutput(m0, _POS)
-            out[c] = p0[2] - (self.z_ref[c] + self.slip[c, 1]) if self.location[c] >= 0 else p0[2]
+            p0 = mbs.GetMarkerOutput(self.active[c][0], _POS)
+            out[c] = p0[2] - (self.z_ref[c] + self.slip[c, 1])
         return out
 
     def post_newton(self, mbs) -> float:
@@ -179,24 +232,31 @@ class ContactSet3D:
             for c in np.flatnonzero(lift | land):
                 self.flips[c] += 1
                 self.in_contact[c] = bool(land[c])
-                mbs.SetObjectParameter(self.active[c][1], "activeConnector", bool(land[c]))
+                self._switch(mbs, c, bool(land[c]))
             self.lift_events += int(lift.sum())
             self.switches += int(lift.sum() + land.sum())
             changed = bool(lift.any() or land.any())
-        # combined tyre friction on the wheels that stay in contact
-        fh = f[:, [0, 2]]
-        mag = np.hypot(fh[:, 0], fh[:, 1])
+        # combined tyre friction: return mapping of the elastic horizontal force (the damper part
+        # would make the repeated step overshoot again)
         lim = self.mu * np.maximum(N, 0.0)
-        over = self.in_contact & (mag > lim * (1.0 + 1e-6) + 1e-9 * self.k[:, 0])
-        for c in np.flatnonzero(over):
-            scale = lim[c] / mag[c]
-            self.slip[c] += fh[c] * (1.0 - scale) / self.k[c, [0, 2]]
-            le_xi = None
+        near = self.in_contact & (np.hypot(f[:, 0], f[:, 2]) > 0.9 * lim)
+        slid = 0
+        for c in np.flatnonzero(near):
+            m0, _, ch, _ = self.active[c]
+            p0 = np.asarray(mbs.GetMarkerOutput(m0, _POS))
+            p1 = np.asarray(mbs.GetMarkerOutput(self.wheels[c].horizontal_marker, _POS))
+            off = np.asarray(mbs.GetObjectParameter(ch, "offset"))
+            fh = (self.k[c] * (p1 - p0 - off))[[0, 2]]
+            mag = float(np.hypot(fh[0], fh[1]))
+            if mag <= lim[c] * (1.0 + FRICTION_TOL) + 1e-9 * self.k[c, 0]:
+                continue
+            self.slip[c] += fh * (1.0 - lim[c] / mag) / self.k[c, [0, 2]]
+            xi = None
             if self.location[c] >= 0:
-                m0, _ = self.active[c]
-                le_xi = np.asarray(mbs.GetMarkerParameter(m0, "localPosition"))[0] + 0.5 * self.deck.element_length[self.location[c]]
-            self._set_position(mbs, c, le_xi)
-        if over.any():
-            self.slide_events += int(over.sum())
+                xi = float(np.asarray(mbs.GetMarkerParameter(m0, "localPosition"))[0]) + 0.5 * self.deck.element_length[self.location[c]]
+            self._set_position(mbs, c, xi)
+            slid += 1
+        if slid:
+            self.slide_events += slid
             changed = True
         return DISCONTINUOUS_REPEAT if changed else 0.0

@@ -100,6 +100,7 @@ class Ground3D:
     node: int
     coord_markers: List[int]
     position_marker: int
+    body: int = -1           # a body on the node for road markers (ObjectGround / the mass point)
     drives: List[int] = field(default_factory=list)  # ObjectConnectorCoordinate per direction (moving only)
 
     @property
@@ -111,15 +112,16 @@ def build_ground_3d(mbs, *, moving: bool, fixed_node: int) -> Ground3D:
     if not moving:
         return Ground3D(node=fixed_node, coord_markers=[int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=fixed_node, coordinate=c)))
                                                         for c in range(3)],
-                        position_marker=int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=fixed_node))))
+                        position_marker=int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=fixed_node))),
+                        body=_add(mbs, eii.ObjectGround, referencePosition=[0.0, 0.0, 0.0]))
     n = int(mbs.AddNode(eii.NodePoint(referenceCoordinates=[0.0, 0.0, 0.0], visualization=eii.VNodePoint(show=False))))
     # the mass only keeps the node's mass matrix regular; its motion is prescribed
-    _add(mbs, eii.ObjectMassPoint, nodeNumber=n, physicsMass=1.0)
+    body = _add(mbs, eii.ObjectMassPoint, nodeNumber=n, mass=1.0)
     cm = [int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=n, coordinate=c))) for c in range(3)]
     fm = [int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=fixed_node, coordinate=c))) for c in range(3)]
     drives = [_add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fm[c], cm[c]]) for c in range(3)]
     return Ground3D(node=n, coord_markers=cm, position_marker=int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=n))),
-                    drives=drives)
+                    body=body, drives=drives)
 
 
 @dataclass

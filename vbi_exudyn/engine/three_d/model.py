@@ -19,6 +19,12 @@ from .deck import RYZ, RZY, BuiltDeck3D, CoreSupports, Ground3D, build_core_supp
 from .vehicles import BuiltVehicle3D, build_vehicle_3d
 
 
+#: [N] Newton absolute tolerance floor: the stiff wheel links (k ~ 1e7-1e8 N/m) evaluated at
+#: positions of 10-100 m carry ~1e-7 N of round-off, so 1e-10 N stagnated the first steps of a
+#: vehicle on the approach road (measured: 25 iterations at relative error 3e-3, step halvings)
+MIN_ABS_TOL = 1.0e-6
+
+
 def _fmt_x(x: float) -> str:
     return f"{x:g}"
 
@@ -113,7 +119,7 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
     sv = scenario.solver
     settings = simulation_settings(end_time=scenario.duration, n_steps=scenario.n_steps,
                                    spectral_radius=sv.spectral_radius, rel_tol=sv.newton_rel_tol,
-                                   abs_tol=sv.newton_abs_tol, max_discontinuous_iterations=sv.max_discontinuous_iterations)
+                                   abs_tol=max(sv.newton_abs_tol, MIN_ABS_TOL), max_discontinuous_iterations=sv.max_discontinuous_iterations)
     # the run starts from the static equilibrium (zero accelerations); computing them would need the
     # singular mass matrix of the massless cross-section coordinates (Exudyn warns and uses zero)
     settings.timeIntegration.generalizedAlpha.computeInitialAccelerations = False

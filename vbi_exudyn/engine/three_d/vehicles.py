@@ -3,7 +3,13 @@ left/right wheels per axle (unsprung point masses) with suspension spring-damper
 
 Each wheel is carried along by the body through a stiff horizontal link (a Cartesian
 spring-damper tuned to LINK_FREQUENCY on the wheel mass) instead of the 2D bilateral x-link:
-a point node has no coordinate that equals the body's motion at an offset point.
+a point node has no coordinate that equals the body's motion at an offset point. The link and
+the suspension act at the wheel centre, so they are collinear with the wheel (no spurious couple).
+
+The tyre has two contact markers: the wheel node carries the vertical (radial) tyre spring, and a
+body point at road level under the wheel carries the horizontal (longitudinal + lateral) tyre
+force, so lateral and braking forces act at the road surface: the overturning moment of a
+lateral force is m a h (about the road), as in the rollover closed form, not m a (h - r_wheel).
 """
 from __future__ import annotations
 
@@ -35,7 +41,8 @@ class Wheel3D:
     side: int                # -1 left, +1 right (driver's view)
     z_ref: float             # reference z of the contact point [m]
     lever: float             # x of the contact point relative to the body centre of mass [m]
-    contact_marker: int
+    contact_marker: int      # vehicle marker of the vertical tyre spring
+    horizontal_marker: int   # vehicle marker of the horizontal tyre spring (road level)
     contact_node: int        # wheel node, or the body node
     contact_height: float    # reference height of the contact marker above the road [m]
     k: np.ndarray            # tyre stiffness (x, y, z) [N/m]
@@ -75,8 +82,8 @@ def build_vehicle_3d(mbs, p: VehiclePlacement3D, *, z_lane: float, x_front0: flo
                                                       initialVelocities=[vx0, 0.0, 0.0, 0.0, 0.0, 0.0],
                                                       visualization=eii.VNodeRigidBodyRxyz(show=False))))
     # inertia about the node (= centre of mass): roll (x), yaw (y), pitch (z)
-    body = _add(mbs, eii.ObjectRigidBody, nodeNumber=body_node, physicsMass=v.body_mass,
-                physicsInertia=[v3.roll_inertia, v3.yaw_inertia, v.pitch_inertia or v3.yaw_inertia, 0.0, 0.0, 0.0])
+    body = _add(mbs, eii.ObjectRigidBody, nodeNumber=body_node, mass=v.body_mass,
+                inertia=[v3.roll_inertia, v3.yaw_inertia, v.pitch_inertia or v3.yaw_inertia, 0.0, 0.0, 0.0])
     built = BuiltVehicle3D(placement=p, body_node=body_node, body=body, z_lane=float(z_lane))
     if gravity > 0:
         bm = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=body_node))
@@ -92,11 +99,12 @@ def build_vehicle_3d(mbs, p: VehiclePlacement3D, *, z_lane: float, x_front0: flo
                 wn = int(mbs.AddNode(eii.NodePoint(referenceCoordinates=[x_body + lever, rw, zc + dz],
                                                    initialVelocities=[vx0, 0.0, 0.0],
                                                    visualization=eii.VNodePoint(show=False))))
-                _add(mbs, eii.ObjectMassPoint, nodeNumber=wn, physicsMass=mw)
+                _add(mbs, eii.ObjectMassPoint, nodeNumber=wn, mass=mw)
                 m_w = int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=wn)))
                 if gravity > 0:
                     mbs.AddLoad(eii.LoadForceVector(markerNumber=m_w, loadVector=[0.0, -mw * gravity, 0.0]))
                 m_att = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, rw - h, dz])))
+                m_road = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, -h, dz])))
                 k_link = mw * (2 * math.pi * LINK_FREQUENCY) ** 2
                 c_link = 2 * LINK_DAMPING * math.sqrt(k_link * mw)
                 _add(mbs, eii.ObjectConnectorCartesianSpringDamper, markerNumbers=[m_att, m_w],
@@ -104,14 +112,14 @@ def build_vehicle_3d(mbs, p: VehiclePlacement3D, *, z_lane: float, x_front0: flo
                      offset=[0.0, 0.0, 0.0])
                 built.wheel_nodes.append(wn)
                 built.wheels.append(Wheel3D(label=f"axle{ia + 1}{tag}", axle=ia, side=side, z_ref=zc + dz, lever=lever,
-                                            contact_marker=m_w, contact_node=wn, contact_height=rw,
+                                            contact_marker=m_w, horizontal_marker=m_road, contact_node=wn, contact_height=rw,
                                             k=np.array([0.5 * a.k_longitudinal, 0.5 * a.k_tyre, v3.k_lateral]),
                                             c=np.array([0.5 * a.c_longitudinal, 0.5 * a.c_tyre, v3.c_lateral]),
                                             mu=mu, on_body=False))
             else:
                 m_c = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, -h, dz])))
                 built.wheels.append(Wheel3D(label=f"axle{ia + 1}{tag}", axle=ia, side=side, z_ref=zc + dz, lever=lever,
-                                            contact_marker=m_c, contact_node=body_node, contact_height=h,
+                                            contact_marker=m_c, horizontal_marker=m_c, contact_node=body_node, contact_height=h,
                                             k=np.array([0.5 * a.k_longitudinal, 0.5 * a.k_suspension, v3.k_lateral]),
                                             c=np.array([0.5 * a.c_longitudinal, 0.5 * a.c_suspension, v3.c_lateral]),
                                             mu=mu, on_body=True))

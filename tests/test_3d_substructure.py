@@ -176,6 +176,9 @@ def test_coupled_circular_hinge_45_degrees_is_the_1d_law_along_the_diagonal(el_c
     assert np.abs(ux - uz).max() < 1e-3 * np.abs(diag).max()
     h = r.meta["hinges"]["P1"]
     assert h["resultant_ductility"] > 1.5 and h["hinge_x"]["dissipated_energy"] > 0
+    # a diagonal path splits the dissipated energy equally between the components
+    assert h["hinge_x"]["dissipated_energy"] == pytest.approx(h["hinge_z"]["dissipated_energy"], rel=1e-3)
+    assert h["dissipated_energy"] == pytest.approx(h["hinge_x"]["dissipated_energy"] + h["hinge_z"]["dissipated_energy"])
 
 
 # ------------------------------------------------------------------------------------------------ friction
@@ -328,7 +331,7 @@ def test_circular_bilinear_along_a_direction_is_the_1d_bilinear():
         np.testing.assert_array_equal(st.moment, M)
         m2.append(st.moment[0] @ d)
     np.testing.assert_allclose(m2, m1, rtol=0, atol=1e-9 * law1.My)
-    assert hbx.biaxial_dissipated_energy(st)[0] == pytest.approx(_energy_1d(law1, th), rel=1e-9)
+    assert hbx.biaxial_dissipated_energy(st)[0].sum() == pytest.approx(_energy_1d(law1, th), rel=1e-9)
     # circular path at 3 theta_y: the elastic-plastic part sits on its circle (1 - b) My
     st = hbx.biaxial_initial(law2)
     for a in np.linspace(0, 4 * np.pi, 300):

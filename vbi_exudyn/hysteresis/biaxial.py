@@ -134,7 +134,10 @@ class CircularBilinear:
 
 @dataclass(frozen=True)
 class BiaxialState:
-    """Committed state of ``n`` coupled hinges: theta, r, moment (n, 2) about (x, z); work (n,)."""
+    """Committed state of ``n`` coupled hinges: theta, r, moment, work (n, 2) about (x, z).
+
+    ``work`` is the hysteretic work per component, W_i = int M_i dtheta_i (trapezoidal on committed
+    samples); their sum is the total work of the hinge."""
 
     law: CircularBilinear
     theta: np.ndarray
@@ -151,7 +154,7 @@ def biaxial_initial(law: CircularBilinear, n: int = 1) -> BiaxialState:
     if not isinstance(law, CircularBilinear):
         raise SpecError("law", law, "must be a CircularBilinear")
     z = np.zeros((n, 2))
-    return BiaxialState(law=law, theta=_frozen(z), r=_frozen(z), moment=_frozen(z), work=_frozen(np.zeros(n)))
+    return BiaxialState(law=law, theta=_frozen(z), r=_frozen(z), moment=_frozen(z), work=_frozen(z))
 
 
 def biaxial_trial(state: BiaxialState, theta) -> Tuple[np.ndarray, np.ndarray]:
@@ -179,7 +182,7 @@ def biaxial_commit(state: BiaxialState, theta) -> BiaxialState:
     ke = (1.0 - law.b) * law.k0
     r, _ = law.radial_return(state.r + ke * (th - state.theta))
     M = law.b * law.k0 * th + r
-    work = state.work + np.sum(0.5 * (state.moment + M) * (th - state.theta), axis=1)
+    work = state.work + 0.5 * (state.moment + M) * (th - state.theta)
     return BiaxialState(law=law, theta=_frozen(th), r=_frozen(r), moment=_frozen(M), work=_frozen(work))
 
 
@@ -189,5 +192,6 @@ def biaxial_plastic_rotation(state: BiaxialState) -> np.ndarray:
 
 
 def biaxial_dissipated_energy(state: BiaxialState) -> np.ndarray:
-    """Work minus the recoverable elastic energy |M|^2 / (2 k0) [J], (n,)."""
-    return state.work - np.sum(state.moment**2, axis=1) / (2.0 * state.law.k0)
+    """Dissipated energy per component, W_i - M_i^2 / (2 k0) [J], (n, 2); the sum over the components is the
+    total dissipated energy (work minus the recoverable elastic energy |M|^2 / (2 k0))."""
+    return state.work - state.moment**2 / (2.0 * state.law.k0)

@@ -2,9 +2,12 @@
 
 A rigid pier is a ``NodeRigidBodyRxyz`` at its base with an ``ObjectRigidBody``
 (column plus cap; ``inertia`` is about the node, i.e. the base). The base
-translations are tied to the 3-coordinate moving ground node, the yaw is
-fixed, and the two base rotations (Tait-Bryan angles about x and z, which for
-small rotations are the rotations about the global axes) carry the hinges:
+translations are tied to the 3-coordinate moving ground node, the yaw sits on
+a GJ/H spring (or is fixed), and the two base rotations (Tait-Bryan angles
+about x and z, which for small rotations are the rotations about the global
+axes) carry the hinges. A flexible pier is an ``ObjectANCFBeam`` column whose
+base cross-section slope components r_y,Y = -phi_z and r_z,Y = -phi_x carry
+the hinges (see :func:`_build_flexible_pier`). Hinges:
 
 * uncoupled laws: one ``CoordinateSpringDamper`` per direction through the 2D
   :func:`vbi_exudyn.engine.hinge.add_hinges` (trial moment from the committed
@@ -25,10 +28,17 @@ Sign conventions of the bearing channels: ``*_rel`` = deck minus support point;
 ``shear_x``/``shear_z`` = the connector force, positive when it pulls the deck
 back towards -x/-z (the force on the deck is minus the shear); ``normal_force``
 is compression positive.
+
+Use from a model compiler: :func:`build_substructure_3d` before ``Assemble``;
+after it, :meth:`BuiltSubstructure3D.bind`; after a static gravity stage,
+:meth:`BuiltSubstructure3D.after_static`; install the step hooks only after the
+static stage (``SolveStatic`` calls PreStep/PostStep too, which would commit
+hinge and friction states at the static load steps); record with
+``channels_at_step``/``channel_vector`` from a PostStep hook appended after the
+builder's. :func:`run_test_rig` does exactly this for small test systems.
 """
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
@@ -42,7 +52,6 @@ from ...hysteresis import biaxial as hbx
 from ...specs.three_d_substructure import Pier3DSpec, Support3DSpec
 
 _OV = exu.OutputVariableType
-_counter = itertools.count()
 
 __all__ = ["BearingSite", "build_substructure_3d", "BuiltSubstructure3D", "run_test_rig", "RigResult"]
 
@@ -122,17 +131,20 @@ class _Bearing:
 
 
 class _BiaxialHinge:
-    """Coupled circular-yield hinge on the two base rotations of one rigid pier."""
+    """Coupled circular-yield hinge on the two base rotations of one pier.
+
+    One ``ObjectGenericODE2`` on the base node; ``coords`` are the node coordinates of (theta_x, theta_z)
+    and ``sign`` maps them to the rotations (rigid: Tait-Bryan angles, +1; flexible: slopes, -1).
+    """
 
     def __init__(self, mbs, law: hbx.CircularBilinear, node: int, n_coords: int = 6, coords=(3, 5), sign: float = 1.0):
         self.law = law
         self.coords, self.sign = tuple(coords), float(sign)
         ix, iz = self.coords
         self.state = hbx.biaxial_initial(law, 1)
-        self._rows = [0.0] * 6  # committed theta_x, theta_z, r_x, r_z and the constants below
+        self._rows = [0.0] * 4  # committed theta_x, theta_z, r_x, r_z, read by the force function
         ke, kb, R = (1.0 - law.b) * law.k0, law.b * law.k0, (1.0 - law.b) * law.My
         rows = self._rows
-
         sg = self.sign
 
         def force(mbs_, t, itemNumber, q, q_t):
@@ -165,7 +177,7 @@ class _BiaxialHinge:
     def _record(self, t):
         s = self.state
         r = np.array([s.theta[0], s.moment[0], hbx.biaxial_plastic_rotation(s)[0],
-                      np.full(2, hbx.biaxial_dissipated_energy(s)[0])])  # (4, 2): rows x quantities, cols x, z
+                      hbx.biaxial_dissipated_energy(s)[0]])  # (4, 2): rows quantities, columns x, z
         if self._t and float(t) == self._t[-1]:
             self._t.pop()
             self._rec.pop()
@@ -442,6 +454,7 @@ class BuiltSubstructure3D:
                              "residual_rotation": float(h[-1, 2, c]), "yield_rotation": ty,
                              "dissipated_energy": float(h[-1, 3, c])}
                 dd["resultant_ductility"] = float(np.max(np.hypot(h[:, 0, 0], h[:, 0, 1])) / ty)
+                dd["dissipated_energy"] = float(h[-1, 3].sum())
             else:
                 hs = self.hinges
                 for d, hn in p.hinge_names.items():

@@ -61,8 +61,8 @@ def _torsion_static(x, loads, xs, e):
 def test_static_wheel_loads_and_offset_lane_torsion():
     """Parked truck in the right lane (z = +2.5 m), deck weightless: wheel loads vs the statics of
     the body on its springs (lever rule + pitch compliance) within 0.1 % for left/right halves
-    (measured 0.02 %; the plain lever rule differs by 0.30 %), midspan torsion vs the
-    fork-supported torsion statics within 1 % (measured 0.05 %)."""
+    (measured 0.012 %; the plain lever rule differs by 0.31 %), midspan torsion vs the
+    fork-supported torsion statics within 1 % (measured 0.004 %)."""
     v = _truck()
     pl = vx.VehiclePlacement3D(vehicle=v, lane="R", position=17.2)
     sc = vx.Scenario3D(deck=_deck(), vehicles=(pl,), duration=0.05, dt=1e-3, deck_self_weight=False,
@@ -94,8 +94,9 @@ def test_reverse_direction_swaps_left_and_right():
 
 def test_crossing_offset_lane_torsion_matches_statics():
     """Truck crawling (2 m/s) over the span in the right lane: the peak midspan torsion equals the
-    static influence-line peak within 1 % (measured +0.4 %), and the torsion history follows the
-    influence line within 3 % of its peak throughout (measured 1.6 %)."""
+    static influence-line peak within 1 % (measured -0.005 %), and the torsion history follows the
+    influence line within 3 % of its peak throughout (measured 0.26 %). The longitudinal tyre
+    damper does not brake the truck (travel-speed compensation): body x follows the travel law."""
     v = _truck()
     speed = 2.0
     pl = vx.VehiclePlacement3D(vehicle=v, lane="R", entry_time=0.25, speed=vx.SpeedProfile.constant(speed))
@@ -115,6 +116,9 @@ def test_crossing_offset_lane_torsion_matches_statics():
     dev_hist = np.abs(th - th_ref).max() / th_ref.max()
     assert dev_hist < 0.03, f"history deviation {dev_hist:.2%} of the peak"
     assert t[-1] == pytest.approx(T)
+    x_body = res["vehicle/t/body/x"]
+    x_law = x1 - v.base.axles[0].x
+    assert np.abs(x_body - x_law).max() < 0.01, np.abs(x_body - x_law).max()
 
 
 def _ramp_scenario(mu, j, a_stop):

@@ -266,6 +266,11 @@ class Vehicle3DSpec:
         Overall body width [m]; default ``track_width + 0.3``; must fit in the lane.
     wheel_radius : float
         Height of the wheel centres (unsprung masses) above the road [m].
+    horizontal_force_height : float
+        Height above the road [m] at which the horizontal (longitudinal + lateral) tyre forces
+        enter the body: 0 (default) is the road surface (physical: lateral forces overturn the
+        vehicle, braking pitches it); ``cog_height`` reproduces the 2D model, whose longitudinal
+        tyre forces act at the centre of mass (no pitch moment, and no roll moment either).
     source : str
     """
 
@@ -279,6 +284,7 @@ class Vehicle3DSpec:
     tyre_friction: Optional[float] = None
     width: Optional[float] = None
     wheel_radius: float = 0.5
+    horizontal_force_height: float = 0.0
     source: str = ""
 
     def __post_init__(self):
@@ -295,6 +301,7 @@ class Vehicle3DSpec:
         check_positive(f"vehicle3d[{nm}].width", self.width)
         if self.width < self.track_width:
             raise SpecError(f"vehicle3d[{nm}].width", self.width, f"is narrower than the track width {self.track_width} m")
+        check_nonnegative(f"vehicle3d[{nm}].horizontal_force_height", self.horizontal_force_height)
         if self.cog_height <= self.wheel_radius * 0.5:
             raise SpecError(f"vehicle3d[{nm}].cog_height", self.cog_height,
                             f"must be well above the wheel centres ({self.wheel_radius} m)")

@@ -221,6 +221,8 @@ class BuiltSubstructure3D:
         self._max_slip = np.zeros(len(fr))
         self._names = None
         self._static_forces = None  # (shear, normal) of the static stage, see after_static
+        self._seat = np.array([[b.site.support.seat_length or np.inf, b.site.support.seat_width or np.inf]
+                               for b in bearings]).reshape(-1, 2)
 
     # ------------------------------------------------------------------ names
     @property
@@ -345,7 +347,6 @@ class BuiltSubstructure3D:
         mu N from them. Without it friction bearings stick during the first step."""
         mbs = mbs or self._mbs
         self._ensure_bound(mbs)
-        self._static_forces = None
         self._static_forces = self._forces(mbs, static=True)
         if self._friction:
             self._set_limits(self._static_forces[1])
@@ -378,11 +379,9 @@ class BuiltSubstructure3D:
                 if p.biaxial is not None:
                     b = p.biaxial
                     b.commit(b.sign * q[p.ltg[list(b.coords)]], t)
-        hr = d[:, [0, 2]]
-        self._max_rel = np.maximum(self._max_rel, np.abs(hr))
-        seat = np.array([[b.site.support.seat_length or np.inf, b.site.support.seat_width or np.inf]
-                         for b in self.bearings]).reshape(-1, 2)
-        self.unseated |= np.any(np.abs(hr) > seat, axis=1)
+        hr = np.abs(d[:, [0, 2]])
+        self._max_rel = np.maximum(self._max_rel, hr)
+        self.unseated |= np.any(hr > self._seat, axis=1)
 
     # ------------------------------------------------------------------ channels
     def channels_at_step(self, q=None, v=None, a=None) -> Dict[str, float]:
@@ -441,8 +440,10 @@ class BuiltSubstructure3D:
 
     # ------------------------------------------------------------------ summary
     def meta(self) -> dict:
-        """Hinge ductility, residual rotation, yield rotation and dissipated energy per pier and direction;
-        bearings that unseated; peak relative displacement and friction slip per bearing."""
+        """Summary: ``hinges[pier][hinge_x|hinge_z]`` = ductility (max |theta| / theta_y), residual_rotation
+        (at the end, as in 2D), plastic_rotation (at the end), yield_rotation, dissipated_energy (coupled
+        hinges add resultant_ductility and the total dissipated_energy); ``unseated_bearings``;
+        ``bearing_peaks`` (max |ux_rel|, |uz_rel|); ``friction`` (max and residual slip, dissipated energy)."""
         hinges = {}
         for p in self.piers:
             dd = {}
@@ -451,16 +452,18 @@ class BuiltSubstructure3D:
                 ty = p.biaxial.law.theta_y
                 for c, d in enumerate(("hinge_x", "hinge_z")):
                     dd[d] = {"ductility": float(np.max(np.abs(h[:, 0, c])) / ty),
-                             "residual_rotation": float(h[-1, 2, c]), "yield_rotation": ty,
-                             "dissipated_energy": float(h[-1, 3, c])}
+                             "residual_rotation": float(h[-1, 0, c]), "plastic_rotation": float(h[-1, 2, c]),
+                             "yield_rotation": ty, "dissipated_energy": float(h[-1, 3, c])}
                 dd["resultant_ductility"] = float(np.max(np.hypot(h[:, 0, 0], h[:, 0, 1])) / ty)
                 dd["dissipated_energy"] = float(h[-1, 3].sum())
             else:
                 hs = self.hinges
                 for d, hn in p.hinge_names.items():
                     law = hs.laws[hs.index(hn)]
+                    # residual rotation as in 2D: the rotation at the end of the record
                     dd[d] = {"ductility": hs.ductility(hn),
-                             "residual_rotation": float(p.hinge_sign * hs.plastic_rotation(hn)[-1]),
+                             "residual_rotation": float(p.hinge_sign * hs.residual_rotation(hn)),
+                             "plastic_rotation": float(p.hinge_sign * hs.plastic_rotation(hn)[-1]),
                              "yield_rotation": float(law.theta_y),
                              "dissipated_energy": float(hs.dissipated_energy(hn)[-1])}
             hinges[p.name] = dd

@@ -48,7 +48,7 @@ class Wheel3D:
     k: np.ndarray            # tyre stiffness (x, y, z) [N/m]
     c: np.ndarray            # tyre damping (x, y, z)
     mu: float                # combined tyre friction coefficient
-    on_body: bool            # contact marker on the body (no unsprung mass)
+    on_body: bool            # one connector carries all three tyre directions (no unsprung mass, road-level forces)
 
 
 @dataclass
@@ -76,6 +76,7 @@ def build_vehicle_3d(mbs, p: VehiclePlacement3D, *, z_lane: float, x_front0: flo
     v = v3.base
     h = float(v3.cog_height)
     rw = float(v3.wheel_radius)
+    hf = float(v3.horizontal_force_height)
     zc = float(z_lane + p.lateral_offset)
     x_body = x_front0 - p.direction * v.axles[0].x
     body_node = int(mbs.AddNode(eii.NodeRigidBodyRxyz(referenceCoordinates=[x_body, h, zc, 0.0, 0.0, 0.0],
@@ -104,12 +105,20 @@ def build_vehicle_3d(mbs, p: VehiclePlacement3D, *, z_lane: float, x_front0: flo
                 if gravity > 0:
                     mbs.AddLoad(eii.LoadForceVector(markerNumber=m_w, loadVector=[0.0, -mw * gravity, 0.0]))
                 m_att = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, rw - h, dz])))
-                m_road = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, -h, dz])))
+                m_road = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, hf - h, dz])))
                 k_link = mw * (2 * math.pi * LINK_FREQUENCY) ** 2
                 c_link = 2 * LINK_DAMPING * math.sqrt(k_link * mw)
-                _add(mbs, eii.ObjectConnectorCartesianSpringDamper, markerNumbers=[m_att, m_w],
-                     stiffness=[k_link, 0.5 * a.k_suspension, k_link], damping=[c_link, 0.5 * a.c_suspension, c_link],
-                     offset=[0.0, 0.0, 0.0])
+                if hf == 0.0:  # link and suspension act at the wheel centre (collinear)
+                    _add(mbs, eii.ObjectConnectorCartesianSpringDamper, markerNumbers=[m_att, m_w],
+                         stiffness=[k_link, 0.5 * a.k_suspension, k_link], damping=[c_link, 0.5 * a.c_suspension, c_link],
+                         offset=[0.0, 0.0, 0.0])
+                else:  # 2D-compatible: the wheel's horizontal force enters the body at hf, like its tyre force
+                    _add(mbs, eii.ObjectConnectorCartesianSpringDamper, markerNumbers=[m_att, m_w],
+                         stiffness=[0.0, 0.5 * a.k_suspension, 0.0], damping=[0.0, 0.5 * a.c_suspension, 0.0],
+                         offset=[0.0, 0.0, 0.0])
+                    m_link = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, hf - h, dz])))
+                    _add(mbs, eii.ObjectConnectorCartesianSpringDamper, markerNumbers=[m_link, m_w],
+                         stiffness=[k_link, 0.0, k_link], damping=[c_link, 0.0, c_link], offset=[0.0, rw - hf, 0.0])
                 built.wheel_nodes.append(wn)
                 built.wheels.append(Wheel3D(label=f"axle{ia + 1}{tag}", axle=ia, side=side, z_ref=zc + dz, lever=lever,
                                             contact_marker=m_w, horizontal_marker=m_road, contact_node=wn, contact_height=rw,
@@ -118,9 +127,10 @@ def build_vehicle_3d(mbs, p: VehiclePlacement3D, *, z_lane: float, x_front0: flo
                                             mu=mu, on_body=False))
             else:
                 m_c = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, -h, dz])))
+                m_h = m_c if hf == 0.0 else int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, hf - h, dz])))
                 built.wheels.append(Wheel3D(label=f"axle{ia + 1}{tag}", axle=ia, side=side, z_ref=zc + dz, lever=lever,
-                                            contact_marker=m_c, horizontal_marker=m_c, contact_node=body_node, contact_height=h,
+                                            contact_marker=m_c, horizontal_marker=m_h, contact_node=body_node, contact_height=h,
                                             k=np.array([0.5 * a.k_longitudinal, 0.5 * a.k_suspension, v3.k_lateral]),
                                             c=np.array([0.5 * a.c_longitudinal, 0.5 * a.c_suspension, v3.c_lateral]),
-                                            mu=mu, on_body=True))
+                                            mu=mu, on_body=m_h == m_c))
     return built

@@ -78,10 +78,11 @@ def el_centro():
     return dt_rec, acc[: int(DURATION / dt_rec) + 1] * G
 
 
-def _rig(ground_acc, dt_rec, pier=None, support=None, duration=DURATION):
+def _rig(ground_acc, dt_rec, pier=None, support=None, duration=DURATION, hinge_user_function="python"):
     return run_test_rig(piers={"P1": (pier or _pier(), 0.0)},
                         bearings=[("B1", support or fixed_bearing_3d(), 0.0, 0.0, "P1", MD)],
-                        ground_acc=ground_acc, dt_record=dt_rec, dt=DT, duration=duration)
+                        ground_acc=ground_acc, dt_record=dt_rec, dt=DT, duration=duration,
+                        hinge_user_function=hinge_user_function)
 
 
 def _compare(u, t, t_ref, u_ref):
@@ -91,21 +92,21 @@ def _compare(u, t, t_ref, u_ref):
     return np.abs(u).max() / pk - 1.0, (u[-1] - ur[-1]) / pk, np.abs(u - ur).max() / pk
 
 
-@pytest.mark.parametrize("axis", ["x", "z"])
-def test_rigid_pier_one_direction_vs_opensees_sdof(el_centro, axis):
+@pytest.mark.parametrize("axis, uf", [("x", "python"), ("z", "python"), ("x", "symbolic")])
+def test_rigid_pier_one_direction_vs_opensees_sdof(el_centro, axis, uf):
     """(1) El Centro along x only (longitudinal hinge, moment about z) and along z only (transverse hinge,
     moment about x) vs the OpenSees SDOF, required within 1 % of the peak.
     Measured (dt = 2 ms, 20 s): x: peak +9.7e-5, residual -7.3e-5 of the peak, max |du| 1.6e-4 of the peak
     (ductility 2.33); z: peak -1.2e-4, residual +2.3e-5, max |du| 1.5e-4 (ductility 2.25).
-    The other direction stays exactly at rest."""
+    The other direction stays exactly at rest. The symbolic hinge user function gives the same result."""
     dt_rec, ag = el_centro
-    r = _rig({axis: ag}, dt_rec)
+    r = _rig({axis: ag}, dt_rec, hinge_user_function=uf)
     c = r.channels
     hinge, law, other = ("hinge_z", LAW_Z, "z") if axis == "x" else ("hinge_x", LAW_X, "x")
     u = c[f"pier/P1/top/u{axis}_rel"]
     t_ref, u_ref = _sdof("z" if axis == "x" else "x", law, ag, dt_rec, DURATION)
     e_pk, e_res, e_max = _compare(u, r.time, t_ref, u_ref)
-    print(f"[{axis}] peak {np.abs(u).max():.6f} vs {np.abs(u_ref).max():.6f} m ({e_pk:+.2e}), residual {e_res:+.2e}, "
+    print(f"[{axis}, {uf}] peak {np.abs(u).max():.6f} vs {np.abs(u_ref).max():.6f} m ({e_pk:+.2e}), residual {e_res:+.2e}, "
           f"max |du| {e_max:.2e} of the peak; ductility {r.meta['hinges']['P1'][hinge]['ductility']:.2f}")
     assert 1.5 < r.meta["hinges"]["P1"][hinge]["ductility"] < 8.0  # the hinge really yields
     assert abs(e_pk) < 0.01 and abs(e_res) < 0.01 and e_max < 0.01

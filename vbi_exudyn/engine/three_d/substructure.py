@@ -633,7 +633,7 @@ def _friction_uf(sub_ref, j: int, s: Support3DSpec, ky: float, cy: float):
 
 def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[str, Tuple[Pier3DSpec, float]],
                           ground_node_of: Callable[[str], int], deck_level: float, hooks: StepHooks,
-                          gravity: float) -> BuiltSubstructure3D:
+                          gravity: float, hinge_user_function: str = "python") -> BuiltSubstructure3D:
     """Build piers, pier caps, base hinges and bearing connectors in ``mbs`` (not yet assembled).
 
     Parameters
@@ -652,6 +652,9 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
         Hinge/friction commits and the friction limit update are appended here.
     gravity : float
         [m/s^2]; piers carry their own weight, the deck's weight is the deck builder's.
+    hinge_user_function : {'python', 'symbolic', 'auto'}
+        Flavour of the uncoupled hinges' spring user functions, see
+        :func:`vbi_exudyn.engine.hinge.add_hinges` (symbolic: Elastic and Bilinear only).
 
     Returns
     -------
@@ -684,7 +687,7 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
     hinges = None
     if hinge_rows:
         laws, pairs, hnames = zip(*hinge_rows)
-        hinges = add_hinges(mbs, hooks, laws, pairs, hnames)
+        hinges = add_hinges(mbs, hooks, laws, pairs, hnames, user_function=hinge_user_function)
     sub_ref = [None]  # the friction user functions read the state of the finished object
     bearings = []
     nf = 0
@@ -723,7 +726,7 @@ class RigResult:
     top_modes: Optional[np.ndarray] = None  # (n_modes, 3) cap motion of the first pier per mode
 
 
-def _rig_system(piers, bearings, gravity, deck_level):
+def _rig_system(piers, bearings, gravity, deck_level, hinge_user_function="python"):
     from .._exu import new_system
 
     sc, mbs = new_system()
@@ -743,14 +746,15 @@ def _rig_system(piers, bearings, gravity, deck_level):
         masses.append(dn)
     hooks = StepHooks()
     sub = build_substructure_3d(mbs, sites=sites, piers=piers, ground_node_of=lambda n: gnode,
-                                deck_level=deck_level, hooks=hooks, gravity=gravity)
+                                deck_level=deck_level, hooks=hooks, gravity=gravity,
+                                hinge_user_function=hinge_user_function)
     return sc, mbs, hooks, sub, gnode, drives
 
 
 def run_test_rig(*, piers: Mapping[str, Tuple[Pier3DSpec, float]], bearings: Sequence[tuple], ground_acc: Mapping,
                  dt_record: float, dt: float, duration: float, gravity: float = 0.0, deck_level: float = 0.0,
                  newmark: bool = True, spectral_radius: float = 0.9, rel_tol: float = 1e-10,
-                 frequencies: bool = False) -> RigResult:
+                 frequencies: bool = False, hinge_user_function: str = "python") -> RigResult:
     """Small standalone systems for validating the substructure (used by tests/test_3d_substructure.py).
 
     One moving ground node (prescribed in displacement, the exact integral of
@@ -771,11 +775,13 @@ def run_test_rig(*, piers: Mapping[str, Tuple[Pier3DSpec, float]], bearings: Seq
         generalized-alpha with ``spectral_radius``.
     frequencies : bool
         Also return the lowest undamped frequencies [Hz] about the reference configuration.
+    hinge_user_function : str
+        Passed to :func:`build_substructure_3d`.
     """
     from .._exu import simulation_settings
     from ...records.integration import evaluate, integrate
 
-    sc, mbs, hooks, sub, gnode, drives = _rig_system(piers, bearings, gravity, deck_level)
+    sc, mbs, hooks, sub, gnode, drives = _rig_system(piers, bearings, gravity, deck_level, hinge_user_function)
     n_steps = int(round(duration / dt))
     grid = np.arange(n_steps + 3) * dt
     exact = []  # the exact (cubic) integral of the piecewise-linear record, tabulated on the step grid

@@ -159,8 +159,8 @@ class _BiaxialHinge:
             f[ix], f[iz] = -sg * (kb * thx + rx), -sg * (kb * thz + rz)
             return f
 
-        # no jacobianUserFunction: with the modified Newton the Jacobian is rarely updated, and a Python
-        # consistent tangent measured twice the wall time of the numerical one
+        # no jacobianUserFunction: the modified Newton rarely updates the Jacobian (measured: once in a
+        # 2500-step run through yield), so a Python consistent tangent does not pay off
         self._uf = force
         self.obj = _add(mbs, eii.ObjectGenericODE2, nodeNumbers=[node],
                         massMatrix=exu.MatrixContainer(np.zeros((n_coords, n_coords))), forceUserFunction=force)

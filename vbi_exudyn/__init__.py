@@ -15,3 +15,4 @@ from .roughness import RoughnessProfile, iso8608_profile, profile_from_file  # n
 from .specs.three_d import (Deck3DSpec, Excitation3D, GroundMotion3D, Lane, Output3DSpec, Scenario3D,  # noqa: F401,E402
                             Transverse3D, Vehicle3DSpec, VehiclePlacement3D)
 from .engine.three_d.model import CompiledModel3D, compile_scenario_3d, simulate_3d  # noqa: F401,E402
+from .specs.three_d import Bearing3D, SupportLine3D, Substructure3D  # noqa: F401,E402

@@ -454,6 +454,92 @@ class Excitation3D:
 
 
 @dataclass(frozen=True)
+class Bearing3D:
+    """One bearing of a support line: ``name`` (channels ``bearing/<name>/...``), its
+    :class:`~vbi_exudyn.specs.three_d_substructure.Support3DSpec` and its transverse position ``z`` [m]."""
+
+    name: str
+    support: object
+    z: float = 0.0
+
+    def __post_init__(self):
+        from .three_d_substructure import Support3DSpec
+
+        if not isinstance(self.name, str) or not self.name or "/" in self.name:
+            raise SpecError("bearing.name", self.name, "must be a non-empty string without '/'")
+        if not isinstance(self.support, Support3DSpec):
+            raise SpecError(f"bearing[{self.name}].support", self.support, "must be a Support3DSpec")
+        try:
+            float(self.z)
+        except (TypeError, ValueError):
+            raise SpecError(f"bearing[{self.name}].z", self.z, "must be a number") from None
+
+
+@dataclass(frozen=True)
+class SupportLine3D:
+    """The bearings of one support line and what carries them.
+
+    Parameters
+    ----------
+    bearings : tuple of Bearing3D
+    pier : Pier3DSpec, optional
+        The pier under the line (at its x, z = 0); ``None``: an abutment on the ground.
+    name : str
+        Pier name (channels ``pier/<name>/...``) when there is a pier.
+    ground : str
+        Ground-motion group of the line (abutment seats or pier base).
+    """
+
+    bearings: Tuple[Bearing3D, ...]
+    pier: Optional[object] = None
+    name: str = ""
+    ground: str = "default"
+
+    def __post_init__(self):
+        from .three_d_substructure import Pier3DSpec
+
+        b = tuple(self.bearings)
+        if not b:
+            raise SpecError("support_line.bearings", self.bearings, "needs at least one bearing")
+        for x in b:
+            if not isinstance(x, Bearing3D):
+                raise SpecError("support_line.bearings", x, "must hold Bearing3D items")
+        object.__setattr__(self, "bearings", b)
+        if self.pier is not None:
+            if not isinstance(self.pier, Pier3DSpec):
+                raise SpecError("support_line.pier", self.pier, "must be a Pier3DSpec")
+            if not self.name or "/" in self.name:
+                raise SpecError("support_line.name", self.name, "a pier needs a name without '/'")
+
+
+@dataclass(frozen=True)
+class Substructure3D:
+    """Piers and 3D bearings, one :class:`SupportLine3D` per support line of the deck (built by
+    ``vbi_exudyn.engine.three_d.substructure``); the deck's own ``supports`` are then not used."""
+
+    lines: Tuple[SupportLine3D, ...]
+
+    def __post_init__(self):
+        ln = tuple(self.lines)
+        for x in ln:
+            if not isinstance(x, SupportLine3D):
+                raise SpecError("substructure.lines", x, "must hold SupportLine3D items")
+        object.__setattr__(self, "lines", ln)
+        names = [b.name for x in ln for b in x.bearings] + [x.name for x in ln if x.pier is not None]
+        for n in names:
+            if names.count(n) > 1:
+                raise SpecError("substructure.name", n, "bearing and pier names must be unique")
+        zs = [{round(float(b.z), 9) for b in x.bearings} for x in ln]
+        if not any(len(z) >= 2 for z in zs):
+            raise SpecError("substructure.lines", [sorted(z) for z in zs],
+                            "no support line has two bearings at different z: nothing restrains the deck's torsion")
+
+    @property
+    def grounds(self) -> Tuple[str, ...]:
+        return tuple(x.ground for x in self.lines)
+
+
+@dataclass(frozen=True)
 class Output3DSpec:
     """``deck_points``: x [m] of recorded deck points (default: every midspan); ``every``: record every n-th step."""
 
@@ -484,9 +570,9 @@ class Scenario3D:
     excitation : Excitation3D, optional
     solver : SolverSpec
     outputs : Output3DSpec
-    substructure : object, optional
-        Piers and 3D bearings for the 3D substructure builder (its own spec type); ``None``: the
-        deck sits on the core's elastic/rigid supports of ``deck.supports``.
+    substructure : Substructure3D, optional
+        Piers and 3D bearings per support line; ``None``: the deck sits on the core's supports
+        of ``deck.supports`` (on the deck axis, with a torsion fork).
     name : str
     """
 
@@ -500,7 +586,7 @@ class Scenario3D:
     excitation: Optional[Excitation3D] = None
     solver: SolverSpec = field(default_factory=SolverSpec)
     outputs: Output3DSpec = field(default_factory=Output3DSpec)
-    substructure: Optional[object] = None
+    substructure: Optional[Substructure3D] = None
     name: str = "scenario3d"
 
     def __post_init__(self):
@@ -540,12 +626,22 @@ class Scenario3D:
             for x in self.outputs.deck_points:
                 if not (0.0 <= x <= L):
                     raise SpecError("outputs.deck_points", x, f"is off the deck [0, {L:g}] m")
+        if self.substructure is not None:
+            if not isinstance(self.substructure, Substructure3D):
+                raise SpecError("scenario3d.substructure", self.substructure, "must be a Substructure3D")
+            n_lines = len(self.deck.spans) + 1
+            if len(self.substructure.lines) != n_lines:
+                raise SpecError("substructure.lines", len(self.substructure.lines), f"needs {n_lines} support lines")
+            for line in self.substructure.lines:
+                for b in line.bearings:
+                    if abs(b.z) > 0.5 * self.deck.width:
+                        raise SpecError(f"bearing[{b.name}].z", b.z, f"is outside the deck width +-{self.deck.width / 2:g} m")
         if self.excitation is not None:
             if not isinstance(self.excitation, Excitation3D):
                 raise SpecError("scenario3d.excitation", self.excitation, "must be an Excitation3D")
-            for i, s in enumerate(self.deck.supports):
-                if s.ground not in self.excitation.groups:
-                    raise SpecError(f"deck3d.supports[{i}].ground", s.ground,
+            for i, g in enumerate(self.ground_groups):
+                if g not in self.excitation.groups:
+                    raise SpecError(f"support_line[{i}].ground", g,
                                     f"has no ground motion; groups: {sorted(self.excitation.groups)}")
             for k, g in self.excitation.groups.items():
                 if g.end_time() < self.duration:
@@ -556,6 +652,13 @@ class Scenario3D:
             raise SpecError("scenario3d.dt", self.dt,
                             f"is too large for the tyre contact: the stiffest wheel mode needs dt <= {dt_max:.3g} s "
                             f"({STEPS_PER_CONTACT_PERIOD} steps per period)")
+
+    @property
+    def ground_groups(self) -> Tuple[str, ...]:
+        """Ground-motion group of every support line."""
+        if self.substructure is not None:
+            return self.substructure.grounds
+        return tuple(s.ground for s in self.deck.supports)
 
     def max_contact_time_step(self) -> float:
         dt = math.inf

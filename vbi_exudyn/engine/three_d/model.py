@@ -92,7 +92,7 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
     moving = scenario.excitation is not None
     fixed = int(mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0], visualization=eii.VNodePointGround(show=False))))
     deck = build_deck_3d(mbs, d, gravity=scenario.gravity, self_weight=scenario.deck_self_weight)
-    group_names = sorted({s.ground for s in d.supports})
+    group_names = sorted(set(scenario.ground_groups))
     grounds = {g: build_ground_3d(mbs, moving=moving, fixed_node=fixed) for g in group_names}
     sub = None
     supports = None
@@ -109,13 +109,15 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
                                          gravity=scenario.gravity))
     contacts = None
     if vehicles:
-        first, last = d.supports[0].ground, d.supports[-1].ground
+        first, last = scenario.ground_groups[0], scenario.ground_groups[-1]
         contacts = ContactSet3D(mbs, deck=deck, approach=grounds[first], exit_=grounds[last], vehicles=vehicles,
                                 deck_length=L, duration=scenario.duration, dt=scenario.dt,
                                 unilateral=scenario.contact == "unilateral")
     mbs.Assemble()
     n = mbs.systemData.ODE2Size()
     deck.coord_index = np.array([mbs.systemData.GetNodeLTGODE2(nd)[0] for nd in deck.nodes], dtype=int)
+    if sub is not None:
+        sub.bind(mbs)
     sv = scenario.solver
     settings = simulation_settings(end_time=scenario.duration, n_steps=scenario.n_steps,
                                    spectral_radius=sv.spectral_radius, rel_tol=sv.newton_rel_tol,
@@ -149,6 +151,8 @@ def _static_stage(model: CompiledModel3D) -> None:
     q = np.array(mbs.systemData.GetODE2Coordinates())
     if not np.all(np.isfinite(q)):
         raise SolveError("static gravity stage gave non-finite coordinates", 0.0)
+    if model._sub is not None:
+        model._sub.after_static(mbs)
     if cs is not None:
         N = cs.normal_forces(mbs)
         for c in np.flatnonzero(N <= 0):
@@ -218,9 +222,10 @@ def _make_recorder(model: CompiledModel3D) -> Recorder:
             gi = list(ltg(g.node)) if g.moving else [n, n, n]
             for c, comp in enumerate("xyz"):
                 rec.linear(f"bearing/{nm}/u{comp}_rel", "m", "q", [dn + c, gi[c]], [1.0, -1.0])
-    if model._sub is not None and hasattr(model._sub, "channels_at_step"):
-        names, units = model._sub.channel_names()
-        rec.computed(names, units, model._sub.channels_at_step)
+    if model._sub is not None:
+        cu = model._sub.channel_units()
+        names = model._sub.channel_names()
+        rec.computed(names, [cu[k] for k in names], model._sub.channel_vector)
     cs = model._contacts
     for bv in model._vehicles:
         g = list(ltg(bv.body_node))
@@ -314,7 +319,7 @@ def _run(model: CompiledModel3D) -> Results:
             "python_callbacks": int(hooks.calls), "contact_switches": int(cs.switches) if cs else 0,
             "tyre_slide_events": int(cs.slide_events) if cs else 0,
             "static_wheel_loads": model.static_wheel_loads}
-    if model._sub is not None and hasattr(model._sub, "meta"):
+    if model._sub is not None:
         meta.update(model._sub.meta())
     t_end = float(t_arr[-1]) if len(t_arr) else 0.0
     finished = ok is not False and err is None and t_end >= sc.duration - 0.5 * sc.dt and state["nonfinite"] is None

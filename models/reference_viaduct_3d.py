@@ -1,0 +1,133 @@
+"""3D reference urban highway viaduct (SI units): the 2D reference viaduct
+(models/reference_viaduct.py: 3 x 30 m continuous steel-girder deck on two single-column RC piers
+with yielding base hinges) with torsion, transverse bending, two bearings per support line and
+two lanes.
+
+Sources of the numbers
+----------------------
+Everything the 2D model has is taken unchanged from ``models/reference_viaduct.py`` (itself the
+project's representative values): spans, E, I (vertical), A, mass, 2 % deck damping, piers
+(H = 10 m, D = 2.2 m, cracked EI, cap 100 t, 3 % damping) and the bilinear base hinge
+(My = 9.0e7 N m, k0 = EI / (0.5 D), b = 0.02), seat length 0.6 m, and the bearing layout
+(fixed on P1, movable elsewhere).
+
+**Transverse and torsional values are representative values chosen here**, not from a
+publication:
+
+* carriageway width 10.5 m; lanes 3.5 m wide at z = -1.75 m (``L1``, towards +x) and +1.75 m
+  (``L2``, towards -x): Japanese traffic keeps left;
+* lateral bending I_lateral = 4.0 m^4 (steel girders plus the composite slab, transformed);
+* St Venant torsion J = 0.025 m^4 with G = 7.9e10 Pa (open two-girder section stiffened by the
+  slab);
+* torsional mass inertia m b^2 / 12 with b = 10.5 m;
+* two bearings per support line at z = +-2.5 m; movable bearings are guided (free in x only);
+* pier transverse hinge = longitudinal hinge (circular column); pier torsion G J_col with
+  J_col = pi D^4 / 32, 50 % cracked; cap inertia of a 10 x 2.5 x 2 m block of 100 t.
+
+The piers are the 3D substructure's flexible ANCF columns (``Pier3DSpec(kind='flexible')``).
+"""
+from __future__ import annotations
+
+import importlib.util
+import math
+import os
+
+import vbi_exudyn as vx
+from vbi_exudyn.hysteresis import Bilinear
+from vbi_exudyn.specs.three_d_substructure import Pier3DSpec, fixed_bearing_3d, movable_bearing_3d
+
+
+def _reference_2d():
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "reference_viaduct.py")
+    spec = importlib.util.spec_from_file_location("vbi_models_reference_viaduct", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+RV2D = _reference_2d()
+SPANS = RV2D.SPANS
+DECK = RV2D.DECK
+PIER = RV2D.PIER
+TRANSVERSE = {"width": 10.5, "I_lateral": 4.0, "J": 0.025, "G": 7.9e10, "lane_width": 3.5, "lane_offset": 1.75,
+              "bearing_z": 2.5, "cap_block": (10.0, 2.5, 2.0)}
+LAYOUTS = ("fixed_movable",)
+
+
+def deck(*, elements_per_span: int = 20) -> vx.Deck3DSpec:
+    d, t = DECK, TRANSVERSE
+    m = d["mass_per_length"]
+    return vx.Deck3DSpec(spans=SPANS, EI_vertical=d["E"] * d["I"], EI_lateral=d["E"] * t["I_lateral"], GJ=t["G"] * t["J"],
+                         EA=d["E"] * d["A"], mass_per_length=m, torsional_inertia=m * t["width"] ** 2 / 12.0,
+                         width=t["width"], damping_ratio=d["damping_ratio"], elements_per_span=elements_per_span,
+                         lanes=(vx.Lane(name="L1", offset_z=-t["lane_offset"], width=t["lane_width"]),
+                                vx.Lane(name="L2", offset_z=t["lane_offset"], width=t["lane_width"])),
+                         name="viaduct_3d")
+
+
+def pier(*, elements: int = 8, My: float = PIER["My"], cap_rotary_inertia: bool = True) -> Pier3DSpec:
+    """A 3D pier; ``cap_rotary_inertia=False`` drops the cap's rotary inertia (the 2D model has none)."""
+    p = PIER
+    I = math.pi * p["D"] ** 4 / 64.0
+    A = math.pi * p["D"] ** 2 / 4.0
+    EI = p["cracked"] * p["Ec"] * I
+    G = p["Ec"] / (2 * 1.2)
+    J = p["cracked"] * math.pi * p["D"] ** 4 / 32.0
+    a, b, c = TRANSVERSE["cap_block"]  # z, x, y extents of the cap block
+    mc = p["cap_mass"]
+    cap_inertia = (mc * (a**2 + c**2) / 12, mc * (a**2 + b**2) / 12, mc * (b**2 + c**2) / 12) if cap_rotary_inertia else (0.0,) * 3
+    hinge = Bilinear(k0=EI / (p["Lp_over_D"] * p["D"]), My=My, b=p["b"])
+    return Pier3DSpec(height=p["H"], mass_per_length=p["density"] * A, cap_mass=mc, cap_inertia=cap_inertia,
+                      torsional_inertia_per_length=p["density"] * math.pi * p["D"] ** 4 / 32.0,
+                      hinge_x=hinge, hinge_z=Bilinear(k0=hinge.k0, My=My, b=p["b"]), kind="flexible",
+                      EI_longitudinal=EI, EI_transverse=EI, EA=p["Ec"] * A, GJ=G * J, elements=elements,
+                      damping_ratio=p["damping_ratio"])
+
+
+def substructure(*, pier_elements: int = 8, My: float = PIER["My"], cap_rotary_inertia: bool = True) -> vx.Substructure3D:
+    e = TRANSVERSE["bearing_z"]
+    seat = RV2D.SEAT_LENGTH
+
+    def pair(name, support):
+        return (vx.Bearing3D(name=f"{name}L", support=support, z=-e), vx.Bearing3D(name=f"{name}R", support=support, z=e))
+
+    mov = movable_bearing_3d(free="x", seat_length=seat)
+    return vx.Substructure3D(lines=(
+        vx.SupportLine3D(bearings=pair("A1", mov)),
+        vx.SupportLine3D(bearings=pair("P1", fixed_bearing_3d()), pier=pier(elements=pier_elements, My=My, cap_rotary_inertia=cap_rotary_inertia), name="P1"),
+        vx.SupportLine3D(bearings=pair("P2", mov), pier=pier(elements=pier_elements, My=My, cap_rotary_inertia=cap_rotary_inertia), name="P2"),
+        vx.SupportLine3D(bearings=pair("A2", mov))))
+
+
+def natural_frequencies(n: int = 8, **kw):
+    """[(frequency Hz, kind)] of the 3D bridge alone about its static state."""
+    sc = vx.Scenario3D(deck=deck(**{k: v for k, v in kw.items() if k == "elements_per_span"}),
+                       substructure=substructure(**{k: v for k, v in kw.items() if k != "elements_per_span"}),
+                       duration=0.01, dt=0.005, name="modes_3d")
+    m = vx.compile_scenario_3d(sc).modes(n)
+    return list(zip(m["frequencies"], m["kinds"]))
+
+
+# --------------------------------------------------------------------- model-script interface
+PARAMETERS = {"elements_per_span": 20, "pier_elements": 8, "duration": 10.0, "dt": 2.0e-3, "pga_scale": 1.0,
+              "incidence_deg": 0.0}
+QUICK = {"duration": 0.2, "elements_per_span": 6, "pier_elements": 4}
+
+
+def build(*, elements_per_span, pier_elements, duration, dt, pga_scale, incidence_deg):
+    """Bridge alone under the built-in JRA 2017 L2 record: H1 and a second horizontal component (the
+    same synthetic, delayed 2.5 s, as a stand-in: no second built-in component exists) and the
+    vertical companion."""
+    from vbi_exudyn.records import default_record
+
+    h = default_record("horizontal").scaled(pga_scale)
+    h2 = h.delayed(2.5).trimmed(0.0, h.duration)
+    v = default_record("vertical").scaled(pga_scale)
+    ex = vx.Excitation3D.uniform(longitudinal=h, transverse=h2, vertical=v, incidence_deg=incidence_deg)
+    return vx.Scenario3D(deck=deck(elements_per_span=elements_per_span), substructure=substructure(pier_elements=pier_elements),
+                         duration=duration, dt=dt, excitation=ex, name="reference_viaduct_3d")
+
+
+if __name__ == "__main__":
+    for f, k in natural_frequencies():
+        print(f"  T = {1 / f:7.4f} s  f = {f:8.4f} Hz  {k}")

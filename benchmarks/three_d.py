@@ -1,0 +1,98 @@
+"""Benchmark: the 3D reference viaduct (models/reference_viaduct_3d.py) with 4 library vehicles
+(models/vehicle_library_3d.py) under a 3-component record, 10 s at dt = 1 ms, and the 2D reference
+viaduct (models/reference_viaduct.py) with the same 4 vehicles under the same longitudinal and
+vertical components, side by side in this run (best of ``--repeat``, cases interleaved).
+
+Record: the built-in JRA 2017 L2 Type II horizontal synthetic as H1, the same record delayed
+2.5 s and scaled 0.8 as a stand-in H2 (no second built-in component exists), its vertical
+companion, incidence 30 degrees (3D); the 2D model gets H1 and the vertical.
+
+Prints ms per step, Newton iterations per step, Jacobian updates, the Python-callback share and
+the ratio 3D / 2D.
+
+    python benchmarks/three_d.py [--duration 10] [--repeat 1]
+"""
+import argparse
+import importlib.util
+import os
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+import vbi_exudyn as vx  # noqa: E402
+from vbi_exudyn.records import default_record  # noqa: E402
+
+FLEET = (("car1", "passenger_car", "L1", 0.3), ("truck1", "two_axle_truck", "L1", 2.3),
+         ("car2", "passenger_car", "L2", 0.8), ("dump1", "dump_truck", "L2", 2.8))
+SPEED = 60 / 3.6
+
+
+def _load(name):
+    spec = importlib.util.spec_from_file_location(f"_bench_{name}", os.path.join(ROOT, "models", f"{name}.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def records():
+    h1 = default_record("horizontal")
+    h2 = h1.delayed(2.5).trimmed(0.0, h1.duration).scaled(0.8)
+    return h1, h2, default_record("vertical")
+
+
+def scenario_3d(duration):
+    rv3, lib = _load("reference_viaduct_3d"), _load("vehicle_library_3d")
+    h1, h2, v = records()
+    veh = tuple(vx.VehiclePlacement3D(vehicle=lib.make_vehicle_3d(kind, name), lane=lane, entry_time=t0,
+                                      direction=1 if lane == "L1" else -1, speed=vx.SpeedProfile.constant(SPEED))
+                for name, kind, lane, t0 in FLEET)
+    return vx.Scenario3D(deck=rv3.deck(), substructure=rv3.substructure(), vehicles=veh, duration=duration, dt=1e-3,
+                         excitation=vx.Excitation3D.uniform(longitudinal=h1, transverse=h2, vertical=v, incidence_deg=30.0),
+                         name="benchmark_3d")
+
+
+def scenario_2d(duration):
+    rv, lib = _load("reference_viaduct"), _load("vehicle_library")
+    h1, _, v = records()
+    veh = tuple(vx.VehiclePlacement(vehicle=lib.make_vehicle(kind, name), entry_time=t0, direction=1 if lane == "L1" else -1,
+                                    speed=vx.SpeedProfile.constant(SPEED))
+                for name, kind, lane, t0 in FLEET)
+    return vx.Scenario(deck=rv.viaduct(), vehicles=veh, duration=duration, dt=1e-3,
+                       excitation=vx.Excitation.uniform(longitudinal=h1, vertical=v), name="benchmark_2d")
+
+
+def run_case(kind, duration):
+    t0 = time.perf_counter()
+    model = vx.compile_scenario_3d(scenario_3d(duration)) if kind == "3D" else vx.compile_scenario(scenario_2d(duration))
+    t_build = time.perf_counter() - t0
+    m = model.run().meta
+    return {"model": kind, "build_s": t_build, "wall_s": m["wall_time_s"], "steps": m["steps"],
+            "ms_per_step": 1e3 * m["wall_time_s"] / m["steps"], "newton_per_step": m["newton_iterations"] / m["steps"],
+            "jacobians": m["jacobian_updates"], "python_share": m["python_callback_s"] / m["wall_time_s"],
+            "coords": m["n_coordinates"], "switches": m["contact_switches"]}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--duration", type=float, default=10.0)
+    ap.add_argument("--repeat", type=int, default=1)
+    a = ap.parse_args(argv)
+    best = {}
+    for _ in range(a.repeat):
+        for kind in ("3D", "2D"):
+            r = run_case(kind, a.duration)
+            if kind not in best or r["wall_s"] < best[kind]["wall_s"]:
+                best[kind] = r
+    print(f"{'model':<6} {'coords':>6} {'steps':>6} {'build [s]':>9} {'wall [s]':>9} {'ms/step':>8} {'Newton/step':>11} "
+          f"{'Jacobians':>9} {'Python':>7} {'switches':>8}")
+    for r in best.values():
+        print(f"{r['model']:<6} {r['coords']:>6} {r['steps']:>6} {r['build_s']:>9.2f} {r['wall_s']:>9.2f} {r['ms_per_step']:>8.3f} "
+              f"{r['newton_per_step']:>11.2f} {r['jacobians']:>9d} {100 * r['python_share']:>6.1f}% {r['switches']:>8d}")
+    print(f"ratio 3D / 2D wall time per step: {best['3D']['ms_per_step'] / best['2D']['ms_per_step']:.2f}")
+    return best
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,131 @@
+"""Study: the 3D reference viaduct under 3-component ground motion, bridge alone vs moving traffic.
+
+Bridge: ``models/reference_viaduct_3d.py``; vehicles: ``models/vehicle_library_3d.py`` (a car
+and a truck per lane, both directions, 60 km/h). Record: the built-in JRA 2017 L2 Type II
+horizontal synthetic as H1, the same record delayed 2.5 s and scaled 0.8 as a stand-in H2 (no
+second built-in component exists), its vertical companion; incidence ``incidence_deg``.
+
+For each case the table holds the pier drifts (x, z), base-hinge ductilities about both axes,
+bearing displacements, midspan torsion and, for traffic, the vehicle safety peaks (roll, lateral
+slip, wheel lift-off count, minimum wheel load / static wheel load).
+
+Run::
+
+    vbi-exudyn study models/studies/transverse_traffic.py --out DIR [--quick]
+    python models/studies/transverse_traffic.py --out DIR [--quick]
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import importlib.util
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+import vbi_exudyn as vx
+from vbi_exudyn.records import default_record
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CASES = ("bridge_alone", "moving")
+PARAMETERS = {"case": "moving", "duration": 10.0, "dt": 1.0e-3, "elements_per_span": 20, "pier_elements": 8,
+              "incidence_deg": 30.0, "pga_scale": 1.0, "speed_kmh": 60.0}
+QUICK = {"duration": 1.0, "dt": 2.0e-3, "elements_per_span": 6, "pier_elements": 4}
+FLEET = (("car_L1", "passenger_car", "L1", 0.1), ("truck_L1", "two_axle_truck", "L1", 0.6),
+         ("car_L2", "passenger_car", "L2", 0.2), ("truck_L2", "two_axle_truck", "L2", 0.7))
+
+
+def _load(name):
+    path = os.path.join(os.path.dirname(HERE), f"{name}.py")
+    spec = importlib.util.spec_from_file_location(f"_study3d_{name}", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def excitation(incidence_deg: float, pga_scale: float) -> vx.Excitation3D:
+    h1 = default_record("horizontal").scaled(pga_scale)
+    h2 = h1.delayed(2.5).trimmed(0.0, h1.duration).scaled(0.8)
+    return vx.Excitation3D.uniform(longitudinal=h1, transverse=h2, vertical=default_record("vertical").scaled(pga_scale),
+                                   incidence_deg=incidence_deg)
+
+
+def build(*, case, duration, dt, elements_per_span, pier_elements, incidence_deg, pga_scale, speed_kmh):
+    """One case as a :class:`vbi_exudyn.Scenario3D`."""
+    if case not in CASES:
+        raise vx.SpecError("case", case, f"must be one of {CASES}")
+    rv3, lib = _load("reference_viaduct_3d"), _load("vehicle_library_3d")
+    veh = ()
+    if case == "moving":
+        sp = vx.SpeedProfile.constant(speed_kmh / 3.6)
+        veh = tuple(vx.VehiclePlacement3D(vehicle=lib.make_vehicle_3d(kind, name), lane=lane, entry_time=t0,
+                                          direction=1 if lane == "L1" else -1, speed=sp)
+                    for name, kind, lane, t0 in FLEET)
+    return vx.Scenario3D(deck=rv3.deck(elements_per_span=elements_per_span),
+                         substructure=rv3.substructure(pier_elements=pier_elements), vehicles=veh, duration=duration,
+                         dt=dt, excitation=excitation(incidence_deg, pga_scale), name=f"transverse_{case}")
+
+
+def metrics(res: vx.Results) -> dict:
+    pk = lambda k: float(np.abs(res[k]).max())  # noqa: E731
+    m = {}
+    for p in ("P1", "P2"):
+        m[f"{p}_drift_x"] = pk(f"pier/{p}/top/ux_rel")
+        m[f"{p}_drift_z"] = pk(f"pier/{p}/top/uz_rel")
+        for d in ("hinge_x", "hinge_z"):
+            m[f"{p}_{d}_ductility"] = float(res.meta["hinges"][p][d]["ductility"])
+    for b in ("A1L", "P2L", "A2R"):
+        m[f"bearing_{b}_ux_rel"] = pk(f"bearing/{b}/ux_rel")
+    m["torsion_midspan2"] = pk("deck/x=45/torsion")
+    m["deck_az_midspan2"] = pk("deck/x=45/az")
+    names = sorted({n.split("/")[1] for n in res.names("vehicle/*/body/roll")})
+    if names:
+        m["vehicle_max_roll"] = max(pk(f"vehicle/{v}/body/roll") for v in names)
+        m["vehicle_max_lateral_slip"] = max(pk(n) for n in res.names("vehicle/*/lateral_slip"))
+        m["wheel_lift_offs"] = int(sum(np.count_nonzero(np.diff(res[n]) > 0.5) for n in res.names("vehicle/*/lift_off")))
+        swl = res.meta["static_wheel_loads"]
+        m["min_wheel_load_ratio"] = min(float(res[f"vehicle/{v}/{w}/contact_force"].min() / swl[v][w])
+                                        for v in swl for w in swl[v])
+    m["wall_time_s"] = float(res.meta["wall_time_s"])
+    return m
+
+
+def run_cases(*, quick: bool = False, **overrides) -> list:
+    p = {**PARAMETERS, **(QUICK if quick else {}), **overrides}
+    rows = []
+    for case in CASES:
+        res = vx.simulate_3d(build(**{**p, "case": case}))
+        rows.append({"case": case, **metrics(res)})
+    return rows
+
+
+def run_study(out_dir, *, executor="local", workers=None, scheduler=None, resume=False, quick=False):
+    """Runs both cases in this process (two runs need no pool) and writes table.csv and summary.json."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = run_cases(quick=quick)
+    keys = sorted({k for r in rows for k in r}, key=lambda k: (k != "case", k))
+    tmp = out / "table.csv.tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(tmp, out / "table.csv")
+    base = rows[0]
+    ratios = {k: (r[k] / base[k] if isinstance(base.get(k), float) and base[k] else None)
+              for r in rows[1:] for k in r if k in base and k != "case"}
+    tmp = out / "summary.json.tmp"
+    tmp.write_text(json.dumps({"rows": rows, "moving_over_bridge_alone": ratios}, indent=2))
+    os.replace(tmp, out / "summary.json")
+    return rows
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args()
+    for r in run_study(a.out, quick=a.quick):
+        print(r)

@@ -1,0 +1,32 @@
+"""The transverse-traffic study (models/studies/transverse_traffic.py) in quick mode."""
+import importlib.util
+import json
+import math
+import os
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def _study():
+    spec = importlib.util.spec_from_file_location("_t3d_study", os.path.join(ROOT, "models", "studies", "transverse_traffic.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_transverse_traffic_study_quick(tmp_path):
+    """Both cases run under the 3-component record; the transverse component moves the piers in z
+    and twists the deck; the moving case reports the vehicle safety peaks; files are written."""
+    rows = _study().run_study(tmp_path, quick=True)
+    assert [r["case"] for r in rows] == ["bridge_alone", "moving"]
+    for r in rows:
+        for k, v in r.items():
+            if k != "case":
+                assert math.isfinite(v), (r["case"], k, v)
+        assert r["P1_drift_z"] > 1e-4 and r["P1_hinge_x_ductility"] > 1e-3 and r["torsion_midspan2"] > 1e-5
+    assert "vehicle_max_roll" not in rows[0]
+    mv = rows[1]
+    assert mv["vehicle_max_roll"] > 0 and 0 < mv["min_wheel_load_ratio"] < 1.0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert set(summary["moving_over_bridge_alone"]) >= {"P1_drift_x", "torsion_midspan2"}
+    assert (tmp_path / "table.csv").read_text().startswith("case,")

@@ -612,3 +612,75 @@ def test_flexible_pier_coupled_hinge_45_degrees_vs_opensees_cantilever(el_centro
     assert r.meta["hinges"]["P1"]["resultant_ductility"] > 1.5
     assert abs(e_u) < 0.01 and abs(e_th) < 0.01
     assert np.abs(ux - uz).max() < 1e-3 * np.abs(diag).max()
+
+
+def _opensees_pier_and_sliding_deck(m_p, L_p, k_pd, law, m_d, f_slip, k_stick, ag, dt_rec, dt, duration):
+    """OpenSees 2-DOF chain: ground -(Steel01 hinge || elastic P-Delta spring)- cap (m_p) -(ElasticPP friction)- deck
+    (m_d), relative coordinates, Newmark average acceleration. The cap's ground-motion load is -L_p a_g
+    (UniformExcitation gives -m_p a_g; a plain pattern adds -(L_p - m_p) a_g)."""
+    import openseespy.opensees as ops
+
+    ops.wipe()
+    ops.model("basic", "-ndm", 1, "-ndf", 1)
+    for i in (1, 2, 3):
+        ops.node(i, 0.0)
+    ops.fix(1, 1)
+    ops.mass(2, float(m_p))
+    ops.mass(3, float(m_d))
+    ops.uniaxialMaterial("Steel01", 1, law.My / H, law.k0 / H**2, law.b)
+    ops.uniaxialMaterial("Elastic", 2, float(k_pd))
+    ops.uniaxialMaterial("Parallel", 3, 1, 2)
+    ops.uniaxialMaterial("ElasticPP", 4, float(k_stick), float(f_slip / k_stick))
+    ops.element("zeroLength", 1, 1, 2, "-mat", 3, "-dir", 1)
+    ops.element("zeroLength", 2, 2, 3, "-mat", 4, "-dir", 1)
+    n = int(round(duration / dt_rec)) + 1
+    ops.timeSeries("Path", 1, "-dt", float(dt_rec), "-values", *map(float, ag[:n]))
+    ops.pattern("UniformExcitation", 1, 1, "-accel", 1)
+    ops.timeSeries("Path", 2, "-dt", float(dt_rec), "-values", *map(float, -(L_p - m_p) * ag[:n]))
+    ops.pattern("Plain", 2, 2)
+    ops.load(2, 1.0)
+    ops.constraints("Plain")
+    ops.numberer("Plain")
+    ops.system("FullGeneral")
+    ops.test("NormDispIncr", 1e-12, 50)
+    ops.algorithm("Newton")
+    ops.integrator("Newmark", 0.5, 0.25)
+    ops.analysis("Transient")
+    steps = int(round(duration / dt))
+    t, u2, u3 = np.zeros(steps + 1), np.zeros(steps + 1), np.zeros(steps + 1)
+    for i in range(1, steps + 1):
+        if ops.analyze(1, float(dt)) != 0:
+            raise RuntimeError(f"OpenSees failed at step {i}")
+        t[i], u2[i], u3[i] = ops.getTime(), ops.nodeDisp(2, 1), ops.nodeDisp(3, 1)
+    ops.wipe()
+    return t, u2, u3 - u2
+
+
+def test_rigid_pier_with_friction_bearing_vs_opensees_two_dof(el_centro):
+    """Pier-bearing interaction: the rigid pier (bilinear hinge about z) carrying the deck mass on a friction
+    bearing (mu = 0.05, mu N / k_stick = 0.1 mm) with gravity, El Centro along x, vs an OpenSees 2-DOF chain
+    (Steel01 hinge in parallel with the linearised P-Delta spring -(m_col/2 + cap + M_deck) g / H, ElasticPP
+    friction spring with F = mu M_deck g). Cap displacement and bearing slip within 2 % of their peaks.
+    The references differ by the pier's exact kinematics (sin theta) and N = M (g + a_y,cap) vs M g.
+    Measured (12 s): cap peak +0.05 %, slip peak +0.13 % (0.183 m), max deviation 0.08 % (cap) / 0.13 % (slip)
+    of the peaks; hinge ductility 1.55."""
+    dt_rec, ag = el_centro
+    dur, mu = 12.0, 0.05
+    k_stick = mu * MD * G / 1e-4
+    r = run_test_rig(piers={"P1": (_pier(), 0.0)},
+                     bearings=[("B1", friction_bearing_3d(mu=mu, k_stick=k_stick), 0.0, 0.0, "P1", MD)],
+                     ground_acc={"x": ag[: int(dur / dt_rec) + 1]}, dt_record=dt_rec, dt=DT, duration=dur, gravity=G)
+    m_p = _j_base("z") / H**2
+    L_p = M_COL * H / 2.0 + CAP
+    k_pd = -(M_COL * H / 2.0 + CAP + MD) * G / H
+    t_ref, u_cap, slip = _opensees_pier_and_sliding_deck(m_p, L_p, k_pd, LAW_Z, MD, mu * MD * G, k_stick, ag, dt_rec,
+                                                          DT, dur)
+    c = r.channels
+    out = []
+    for name, u, ref in (("cap", c["pier/P1/top/ux_rel"], u_cap), ("slip", c["bearing/B1/ux_rel"], slip)):
+        e_pk, _, e_max = _compare(u, r.time, t_ref, ref)
+        out.append(f"{name} peak {np.abs(u).max():.5f} vs {np.abs(ref).max():.5f} m ({e_pk:+.2e}), max dev {e_max:.2e}")
+        assert abs(e_pk) < 0.02 and e_max < 0.02, out[-1]
+    print("[pier + friction] " + "; ".join(out) + f"; hinge ductility {r.meta['hinges']['P1']['hinge_z']['ductility']:.2f}")
+    assert np.abs(slip).max() > 0.01  # the deck really slides on the pier
+    assert r.meta["hinges"]["P1"]["hinge_z"]["ductility"] > 1.0

@@ -184,3 +184,54 @@ def test_sliding_before_rollover_at_mu_g():
     # the vehicle slides towards -z relative to the ground (it lags behind the accelerating deck)
     assert np.all(slip[:, -1] < 0)
     assert res.meta["tyre_slide_events"] > 0
+
+
+def test_rigid_vehicle_modes_vs_numpy_rigid_body_on_springs():
+    """Six rigid-body modes (bounce, pitch, roll, yaw, lateral, longitudinal coupled) of a vehicle
+    without unsprung masses parked on a very stiff deck vs an independent numpy model: a rigid body
+    (Tait-Bryan angles, scipy Rotation) on four linear Cartesian springs at road level under
+    gravity, equilibrium by Newton and stiffness by finite differences of the exact potential
+    energy (so the destabilising m g h roll/pitch terms are included). Within 0.5 %; measured
+    < 0.01 % for all six."""
+    from scipy.linalg import eigh
+    from scipy.spatial.transform import Rotation
+
+    base = vx.half_car(name="v", body_mass=12000.0, pitch_inertia=4.0e4, a_front=2.2, a_rear=1.8,
+                       k_suspension=(6e5, 9e5), c_suspension=(0, 0), unsprung_mass=(0, 0), k_tyre=(0, 0),
+                       k_longitudinal=1e6)
+    v = vx.Vehicle3DSpec(base=base, track_width=2.0, cog_height=1.5, roll_inertia=1.2e4, yaw_inertia=4.5e4, k_lateral=5e5)
+    d = vx.Deck3DSpec(spans=(12.0,), EI_vertical=1e13, EI_lateral=1e13, GJ=1e13, EA=1e13, mass_per_length=1e4,
+                      torsional_inertia=1e5, width=8.0, lanes=(vx.Lane(name="C", offset_z=0.0, width=4.0),),
+                      elements_per_span=4)
+    md = vx.compile_scenario_3d(vx.Scenario3D(deck=d, vehicles=(vx.VehiclePlacement3D(vehicle=v, lane="C", position=8.2),),
+                                              duration=0.01, dt=1e-3)).modes(8)
+    f_model = np.sort([f for f, k in zip(md["frequencies"], md["kinds"]) if k == "vehicle"])
+
+    h, b = 1.5, 1.0
+    pts = [np.array(p) for p in ((2.2, -h, -b), (2.2, -h, b), (-1.8, -h, -b), (-1.8, -h, b))]
+    ks = [np.array([5e5, 3e5, 5e5])] * 2 + [np.array([5e5, 4.5e5, 5e5])] * 2
+    I6 = np.eye(6)
+
+    def V(q):
+        R = Rotation.from_euler("xyz", q[3:]).as_matrix()
+        e = sum(0.5 * s @ (k * s) for s, k in ((q[:3] + R @ r - np.array([r[0], 0.0, r[2]]), k) for r, k in zip(pts, ks)))
+        return e + 12000.0 * G * q[1]
+
+    def grad(q, s=1e-6):
+        return np.array([(V(q + s * I6[i]) - V(q - s * I6[i])) / (2 * s) for i in range(6)])
+
+    def hess(q, s=1e-5):
+        H = np.array([(grad(q + s * I6[i]) - grad(q - s * I6[i])) / (2 * s) for i in range(6)])
+        return 0.5 * (H + H.T)
+
+    q = np.array([0.0, h, 0.0, 0.0, 0.0, 0.0])
+    for _ in range(20):
+        dq = np.linalg.solve(hess(q), -grad(q))
+        q += dq
+        if np.abs(dq).max() < 1e-12:
+            break
+    w2 = eigh(hess(q), np.diag([12000.0] * 3 + [1.2e4, 4.5e4, 4.0e4]), eigvals_only=True)
+    f_ref = np.sort(np.sqrt(np.abs(w2)) / (2 * np.pi))
+    assert len(f_model) == 6
+    dev = np.abs(f_model / f_ref - 1)
+    assert dev.max() < 0.005, list(zip(f_model, f_ref))

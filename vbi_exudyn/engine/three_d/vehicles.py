@@ -129,7 +129,7 @@ def build_vehicle_3d(mbs, p: VehiclePlacement3D, *, z_lane: float, x_front0: flo
                 m_c = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, -h, dz])))
                 m_h = m_c if hf == 0.0 else int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[lever, hf - h, dz])))
                 built.wheels.append(Wheel3D(label=f"axle{ia + 1}{tag}", axle=ia, side=side, z_ref=zc + dz, lever=lever,
-                                            contact_marker=m_c, horizontal_marker=m_h, contact_node=body_node, contact_height=h,
+                                            contact_marker=m_c, horizontal_marker=m_h, contact_node=body_node, contact_height=0.0,
                                             k=np.array([0.5 * a.k_longitudinal, 0.5 * a.k_suspension, v3.k_lateral]),
                                             c=np.array([0.5 * a.c_longitudinal, 0.5 * a.c_suspension, v3.c_lateral]),
                                             mu=mu, on_body=m_h == m_c))

@@ -58,3 +58,18 @@ def test_continuous_deck_torsion_and_lateral():
     lat = [fr for fr, k in zip(f["frequencies"], f["kinds"]) if k == "deck_lateral"]
     assert abs(tors[0] / _torsion(1) - 1) < 0.005, (tors[0], _torsion(1))
     assert abs(lat[0] / _timoshenko(P["EI_lateral"], d.shear_stiffness) - 1) < 0.005, lat[0]
+
+
+def test_self_weight_deflection():
+    """Self-weight (LoadMassProportional on the ANCF beam elements) of a simply supported span:
+    midspan and quarter-point deflections vs 5 w L^4 / (384 EI) and the elastic line within 1 %
+    (measured -0.37 / -0.39 % with 20 elements: the linear elements are slightly stiff)."""
+    d = vx.Deck3DSpec(spans=(L,), **P)
+    res = vx.simulate_3d(vx.Scenario3D(deck=d, duration=0.01, dt=0.005, outputs=vx.Output3DSpec(deck_points=(15.0, 7.5))))
+    w = M * 9.81
+    EI = P["EI_vertical"]
+    ref_mid = -5 * w * L**4 / (384 * EI)
+    ref_q = -w * 7.5 * (L**3 - 2 * L * 7.5**2 + 7.5**3) / (24 * EI)
+    assert abs(res["deck/x=15/uy"][0] / ref_mid - 1) < 0.01, (res["deck/x=15/uy"][0], ref_mid)
+    assert abs(res["deck/x=7.5/uy"][0] / ref_q - 1) < 0.01, (res["deck/x=7.5/uy"][0], ref_q)
+    assert abs(res["deck/x=15/torsion"][0]) < 1e-12

@@ -162,6 +162,9 @@ def test_rollover_threshold():
     # the lifted wheels carry nothing; the roll is towards the outer side (negative about +x)
     assert res["vehicle/v/axle1R/contact_force"][-1] == 0.0
     assert res["vehicle/v/body/roll"].min() < 0
+    saf = res.meta["vehicle_safety"]["v"]
+    assert abs(saf["first_lift_off_time"] - a_lift / j) < 2 * sc.dt
+    assert saf["overturn_angle"] == pytest.approx(math.atan(1.0 / 1.6)) and not saf["overturned"]
 
 
 def v_threshold():

@@ -321,6 +321,7 @@ def _run(model: CompiledModel3D) -> Results:
             "static_wheel_loads": model.static_wheel_loads}
     if model._sub is not None:
         meta.update(model._sub.meta())
+    meta["vehicle_safety"] = _vehicle_safety(model, t_arr, ch)
     t_end = float(t_arr[-1]) if len(t_arr) else 0.0
     finished = ok is not False and err is None and t_end >= sc.duration - 0.5 * sc.dt and state["nonfinite"] is None
     res = Results(time=t_arr, channels=ch, units=units, meta=meta, complete=finished)
@@ -330,6 +331,26 @@ def _run(model: CompiledModel3D) -> Results:
         raise SolveError(f"scenario {sc.name!r}: {why}; results up to there are kept (complete=False)", t_end,
                          partial_results=res)
     return res
+
+
+def _vehicle_safety(model: CompiledModel3D, t, ch) -> dict:
+    """Per vehicle: peak |roll|, the static overturning angle atan(b / 2h) (the centre of mass over
+    the outer contact line), whether it was passed, the first lift-off time and the peak lateral slip."""
+    out = {}
+    for bv in model._vehicles:
+        v3 = bv.placement.vehicle
+        roll = ch.get(f"vehicle/{bv.name}/body/roll")
+        if roll is None or len(roll) == 0:
+            continue
+        key = f"vehicle/{bv.name}/"
+        lifts = [ch[f"{key}{w.label}/lift_off"] for w in bv.wheels]
+        lifted = np.any(np.array(lifts) > 0.5, axis=0)
+        ang = float(np.arctan(v3.track_width / (2.0 * v3.total_cog_height)))
+        out[bv.name] = {"max_abs_roll": float(np.abs(roll).max()), "overturn_angle": ang,
+                        "overturned": bool(np.abs(roll).max() > ang),
+                        "first_lift_off_time": float(t[np.argmax(lifted)]) if lifted.any() else None,
+                        "max_lateral_slip": float(max(np.abs(ch[f"{key}{w.label}/lateral_slip"]).max() for w in bv.wheels))}
+    return out
 
 
 def simulate_3d(scenario: Scenario3D) -> Results:

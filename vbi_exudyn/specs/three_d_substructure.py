@@ -41,6 +41,8 @@ class Pier3DSpec:
         Pier cap mass [kg], lumped at the top.
     cap_inertia : tuple of 3 float
         Rotary inertia of the cap about its own centre [kg m^2], about (x, y, z).
+        A flexible pier's cap (a mass matrix on the top node's cross-section
+        vectors) uses J_x and J_z; its yaw inertia is then J_x + J_z.
     torsional_inertia_per_length : float
         Mass moment of inertia of the column section about the column axis per
         length [kg m] (only the yaw inertia; the rigid pier has its yaw fixed).
@@ -72,7 +74,8 @@ class Pier3DSpec:
         16 give the cantilever frequencies within 0.05 %.
     damping_ratio : float
         Stiffness-proportional damping ratio of a flexible column at its lowest
-        fixed-base cantilever frequency.
+        fixed-base cantilever frequency; a rigid pier has no viscous damping
+        (its hinges dissipate hysteretically), so it must be 0 there.
     """
 
     height: float
@@ -121,6 +124,8 @@ class Pier3DSpec:
         check_nonnegative("pier.damping_ratio", self.damping_ratio)
         if self.damping_ratio >= 1:
             raise SpecError("pier.damping_ratio", self.damping_ratio, "must be < 1 (a ratio)")
+        if self.kind == "rigid" and self.damping_ratio > 0:
+            raise SpecError("pier.damping_ratio", self.damping_ratio, "a rigid pier has no viscous damping; use 0")
         if self.kind == "flexible":
             for f in ("EI_longitudinal", "EI_transverse", "EA", "GJ"):
                 if getattr(self, f) is None:

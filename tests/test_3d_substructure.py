@@ -144,8 +144,10 @@ def test_takeda_hinge_in_3d_follows_the_numpy_law(el_centro):
 def test_rigid_pier_45_degrees_uncoupled_hinges_superpose(el_centro):
     """(2) The record at 45 deg (a cos45 in x, a sin45 in z) with two uncoupled bilinear hinges equals the two
     1D OpenSees SDOF responses to the components, within 1 % of the peak. Superposition holds only because
-    the hinges are uncoupled, the pier is a symmetric rigid body and the rotations stay small: the Tait-Bryan
-    kinematics couple the directions at second order (u_x = -H sin theta_z, u_z = H cos theta_z sin theta_x).
+    the hinges are uncoupled, the rigid pier's principal axes are x and z (no inertia products; its two
+    planes may differ, as here: other laws and cap inertias) and the rotations stay small: the Tait-Bryan
+    kinematics and gyroscopic terms couple the directions at second order (u_x = -H sin theta_z,
+    u_z = H cos theta_z sin theta_x); a coupled hinge law breaks it at first order.
     Measured: x peak +3.1e-5, max |du| 9.0e-5 of the peak; z peak +1.6e-4, max |du| 2.4e-4."""
     dt_rec, ag = el_centro
     c45 = math.cos(math.pi / 4)

@@ -238,3 +238,13 @@ def test_rigid_vehicle_modes_vs_numpy_rigid_body_on_springs():
     assert len(f_model) == 6
     dev = np.abs(f_model / f_ref - 1)
     assert dev.max() < 0.005, list(zip(f_model, f_ref))
+
+
+def test_overturning_flagged_beyond_threshold():
+    """Ramped on to 1.4 b/(2h): the vehicle lifts at the threshold (3 %) and then rolls past the
+    static overturning angle atan(b / 2h); ``meta['vehicle_safety']`` flags it."""
+    v, sc = _ramp_scenario(mu=2.0, j=1.0, a_stop=1.4 * G * v_threshold())
+    res = vx.simulate_3d(sc)
+    saf = res.meta["vehicle_safety"]["v"]
+    assert saf["overturned"] and saf["max_abs_roll"] > saf["overturn_angle"]
+    assert abs(saf["first_lift_off_time"] * 1.0 / (G * v.rollover_threshold) - 1) < 0.03

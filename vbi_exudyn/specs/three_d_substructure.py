@@ -211,7 +211,9 @@ class Support3DSpec:
         Shear damping [N s/m] in x and z (elastomeric).
     ky, cy : float
         Vertical stiffness [N/m] and damping [N s/m]; ``ky = 0`` is a rigid
-        vertical support (a constraint).
+        vertical support (a constraint). Bearings are bilateral: they hold in
+        tension (the normal force then reads negative; a friction bearing then
+        has no slip resistance) and never lift off.
     mu : float
         Friction coefficient (friction).
     k_stick : float

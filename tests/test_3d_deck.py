@@ -1,7 +1,6 @@
 """3D deck (ANCF beam chain with torsion): frequencies vs closed form, eccentric static load."""
 import math
 
-import numpy as np
 import pytest
 
 import vbi_exudyn as vx

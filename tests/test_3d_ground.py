@@ -50,14 +50,14 @@ def test_incidence_90_equals_transverse_component():
     assert np.abs(r90["deck/x=15/ux"] - r0["deck/x=15/ux"]).max() < 1e-12  # axial shortening of the bent deck only
 
 
-def _modal_relative_midspan(t_out, ag, f_n, zeta_n):
+def _modal_relative_midspan(t_out, ag, f_n):
     """Relative lateral midspan displacement of a simply supported beam under transverse support
     acceleration: sum over odd modes of phi_n(L/2) Gamma_n q_n, Gamma_n = 4/(n pi),
     q'' + 2 zeta w q' + w^2 q = -a_g (scipy solve_ivp, rtol 1e-10)."""
     out = np.zeros_like(t_out)
     for n, (f, z) in f_n.items():
         w = 2 * np.pi * f
-        sol = solve_ivp(lambda t, y: [y[1], -ag(t) - 2 * z * w * y[1] - w * w * y[0]], (0, t_out[-1]), [0.0, 0.0],
+        sol = solve_ivp(lambda t, y, z=z, w=w: [y[1], -ag(t) - 2 * z * w * y[1] - w * w * y[0]], (0, t_out[-1]), [0.0, 0.0],
                         t_eval=t_out, rtol=1e-10, atol=1e-14, max_step=2e-3)
         out += math.sin(n * math.pi / 2) * 4 / (n * math.pi) * sol.y[0]
     return out
@@ -80,7 +80,7 @@ def test_transverse_excitation_vs_modal_superposition():
         k = n * math.pi / L
         f = k**2 * math.sqrt(EI / m / (1 + EI * k**2 / GA)) / (2 * math.pi)
         fn[n] = (f, beta * 2 * math.pi * f / 2)
-    ref = _modal_relative_midspan(res.time, lambda t: np.interp(t, gm.time, gm.acc), fn, None)
+    ref = _modal_relative_midspan(res.time, lambda t: np.interp(t, gm.time, gm.acc), fn)
     dev = np.abs(rel).max() / np.abs(ref).max() - 1
     assert abs(dev) < 0.02, f"peak {np.abs(rel).max():.5e} vs modal {np.abs(ref).max():.5e} ({dev:+.2%})"
 

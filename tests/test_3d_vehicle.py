@@ -121,6 +121,11 @@ def test_crossing_offset_lane_torsion_matches_statics():
     assert np.abs(x_body - x_law).max() < 0.01, np.abs(x_body - x_law).max()
 
 
+def v_threshold():
+    """b / (2h) of the ramp-test vehicle (track 2.0 m, centre of mass 1.6 m, no unsprung mass)."""
+    return 2.0 / (2 * 1.6)
+
+
 def _ramp_scenario(mu, j, a_stop):
     deck = vx.Deck3DSpec(spans=(12.0,), EI_vertical=1e11, EI_lateral=1e11, GJ=1e11, EA=1e12, mass_per_length=1.0e4,
                          torsional_inertia=1.0e5, width=8.0, lanes=(vx.Lane(name="C", offset_z=0.0, width=4.0),),
@@ -167,15 +172,11 @@ def test_rollover_threshold():
     assert saf["overturn_angle"] == pytest.approx(math.atan(1.0 / 1.6)) and not saf["overturned"]
 
 
-def v_threshold():
-    return 2.0 / (2 * 1.6)
-
-
 def test_sliding_before_rollover_at_mu_g():
     """mu = 0.3 < b/(2h) = 0.625: all four tyres slide in the same step first when the lateral
     ground acceleration reaches mu g, within 3 % (measured +0.42 %); no wheel lifts."""
     mu, j = 0.3, 1.0
-    v, sc = _ramp_scenario(mu=mu, j=j, a_stop=1.1 * mu * G)
+    _, sc = _ramp_scenario(mu=mu, j=j, a_stop=1.1 * mu * G)
     res = vx.simulate_3d(sc)
     slip = np.array([res[f"vehicle/v/{w}/lateral_slip"] for w in WHEELS])
     all_slide = np.all(np.abs(np.diff(slip, axis=1)) > 1e-12, axis=0)
@@ -247,4 +248,5 @@ def test_overturning_flagged_beyond_threshold():
     res = vx.simulate_3d(sc)
     saf = res.meta["vehicle_safety"]["v"]
     assert saf["overturned"] and saf["max_abs_roll"] > saf["overturn_angle"]
-    assert abs(saf["first_lift_off_time"] * 1.0 / (G * v.rollover_threshold) - 1) < 0.03
+    j = 1.0  # the ground acceleration is j t
+    assert abs(saf["first_lift_off_time"] * j / (G * v.rollover_threshold) - 1) < 0.03

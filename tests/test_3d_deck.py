@@ -60,7 +60,7 @@ def test_continuous_deck_torsion_and_lateral():
 
 
 def test_self_weight_deflection():
-    """Self-weight (LoadMassProportional on the ANCF beam elements) of a simply supported span:
+    """Self-weight (consistent nodal loads of the linear elements) of a simply supported span:
     midspan and quarter-point deflections vs 5 w L^4 / (384 EI) and the elastic line within 1 %
     (measured -0.37 / -0.39 % with 20 elements: the linear elements are slightly stiff)."""
     d = vx.Deck3DSpec(spans=(L,), **P)
@@ -72,3 +72,20 @@ def test_self_weight_deflection():
     assert abs(res["deck/x=15/uy"][0] / ref_mid - 1) < 0.01, (res["deck/x=15/uy"][0], ref_mid)
     assert abs(res["deck/x=7.5/uy"][0] / ref_q - 1) < 0.01, (res["deck/x=7.5/uy"][0], ref_q)
     assert abs(res["deck/x=15/torsion"][0]) < 1e-12
+
+
+def test_core_support_reactions_are_the_statics_of_the_continuous_beam():
+    """Two-span continuous deck under self-weight on pinned / roller / roller: bearing normal forces
+    3/8, 10/8, 3/8 w L of the continuous beam within 1 % at t = 0 and after 20 dynamic steps
+    (Exudyn's static and dynamic multipliers have opposite signs); shear forces ~0. Measured
+    +0.07 / -0.04 / +0.07 %. (With LoadMassProportional on the ANCF beam elements the end
+    reactions were -6.6 / +6.7 %: it puts each element's weight at its +x end, so the deck uses
+    nodal loads.)"""
+    d = vx.Deck3DSpec(spans=(L, L), elements_per_span=20, **P)
+    res = vx.simulate_3d(vx.Scenario3D(deck=d, duration=0.2, dt=0.01))
+    wL = M * 9.81 * L
+    for nm, ref in (("s0", 3 / 8 * wL), ("s1", 10 / 8 * wL), ("s2", 3 / 8 * wL)):
+        N = res[f"bearing/{nm}/normal_force"]
+        assert abs(N[0] / ref - 1) < 0.01 and abs(N[-1] / ref - 1) < 0.01, (nm, N[0], N[-1], ref)
+        assert abs(res[f"bearing/{nm}/shear_z"]).max() < 1e-6 * wL
+    assert abs(res["bearing/s0/shear_x"]).max() < 1e-3 * wL

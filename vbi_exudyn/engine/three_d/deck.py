@@ -86,9 +86,17 @@ def build_deck_3d(mbs, deck: Deck3DSpec, *, gravity: float, self_weight: bool) -
     for i in range(len(x_nodes) - 1):
         elements.append(_add(mbs, eii.ObjectANCFBeam, nodeNumbers=[nodes[i], nodes[i + 1]],
                              length=float(x_nodes[i + 1] - x_nodes[i]), sectionData=sec))
-        if self_weight and gravity > 0:
-            mm = mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=elements[-1]))
-            mbs.AddLoad(eii.LoadMassProportional(markerNumber=mm, loadVector=[0.0, -gravity, 0.0]))
+    if self_weight and gravity > 0:
+        # consistent nodal loads of the linear elements (half an element's weight per node):
+        # LoadMassProportional on an ANCFBeam's MarkerBodyMass puts the weight at the element's
+        # +x end (measured: two equal spans on 3 supports gave end reactions 3/8 wL -/+ 6.7 %)
+        wn = np.zeros(len(x_nodes))
+        wl = deck.mass_per_length * gravity * np.diff(x_nodes)
+        wn[:-1] += 0.5 * wl
+        wn[1:] += 0.5 * wl
+        for nd, w in zip(nodes, wn):
+            mk = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=nd))
+            mbs.AddLoad(eii.LoadForceVector(markerNumber=mk, loadVector=[0.0, -float(w), 0.0]))
     return BuiltDeck3D(nodes=nodes, elements=elements, x_nodes=x_nodes, element_length=np.diff(x_nodes),
                        support_nodes=support_nodes)
 

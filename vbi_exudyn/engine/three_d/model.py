@@ -18,6 +18,8 @@ from .contact import ContactSet3D
 from .deck import RYZ, RZY, BuiltDeck3D, CoreSupports, Ground3D, build_core_supports, build_deck_3d, build_ground_3d
 from .vehicles import BuiltVehicle3D, build_vehicle_3d
 
+_FORCE = exu.OutputVariableType.Force
+
 
 #: [N] Newton absolute tolerance floor: the stiff wheel links (k ~ 1e7-1e8 N/m) evaluated at
 #: positions of 10-100 m carry ~1e-7 N of round-off, so 1e-10 N stagnated the first steps of a
@@ -222,6 +224,26 @@ def _make_recorder(model: CompiledModel3D) -> Recorder:
             gi = list(ltg(g.node)) if g.moving else [n, n, n]
             for c, comp in enumerate("xyz"):
                 rec.linear(f"bearing/{nm}/u{comp}_rel", "m", "q", [dn + c, gi[c]], [1.0, -1.0])
+        rows = [(sup.connectors[nm].get(d, -1), sup.constraint[nm].get(d, False)) for nm in sup.names for d in "xyz"]
+
+        def read():
+            return np.array([mbs.GetObjectOutput(c, _FORCE) if c >= 0 else 0.0 for c, _ in rows], dtype=float)
+
+        # the recorder is built right after the static stage: keep its forces for the t = 0 record,
+        # where the dynamic solver's multipliers are still 0; static multipliers have the opposite
+        # sign of the dynamic ones (measured)
+        static = np.where([k for _, k in rows], -read(), read())
+        first = {"static": True}
+
+        def support_forces(q, v, a):
+            # connector force in the bearing convention: the force on the deck is -f
+            f = static if first["static"] else read()
+            first["static"] = False
+            f = f.reshape(-1, 3)
+            return np.concatenate([-f[:, 1], f[:, 0], f[:, 2]])
+
+        rec.computed([f"bearing/{nm}/normal_force" for nm in sup.names] + [f"bearing/{nm}/shear_x" for nm in sup.names]
+                     + [f"bearing/{nm}/shear_z" for nm in sup.names], ["N"] * (3 * len(sup.names)), support_forces)
     if model._sub is not None:
         cu = model._sub.channel_units()
         names = model._sub.channel_names()

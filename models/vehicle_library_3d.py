@@ -75,6 +75,22 @@ def rollover_thresholds() -> dict:
     return {k: make_vehicle_3d(k, k).rollover_threshold for k in KINDS}
 
 
+# --------------------------------------------------------------------- model-script interface
+PARAMETERS = {"kind": "dump_truck", "lane": "L1", "position": 40.0, "duration": 2.0, "dt": 2.0e-3}
+QUICK = {"duration": 0.1}
+
+
+def build(*, kind, lane, position, duration, dt):
+    """One library vehicle parked in a lane of the 3D reference viaduct deck (no earthquake)."""
+    spec = importlib.util.spec_from_file_location(
+        "vbi_models_reference_viaduct_3d", os.path.join(os.path.dirname(os.path.abspath(__file__)), "reference_viaduct_3d.py"))
+    rv3 = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rv3)
+    return vx.Scenario3D(deck=rv3.deck(), substructure=rv3.substructure(),
+                         vehicles=(vx.VehiclePlacement3D(vehicle=make_vehicle_3d(kind, kind), lane=lane, position=position),),
+                         duration=duration, dt=dt, name=f"parked3d_{kind}")
+
+
 if __name__ == "__main__":
     for k, v in rollover_thresholds().items():
         print(f"{k:16s} b/(2h) = {v:.3f} g")

@@ -16,3 +16,12 @@ from .specs.three_d import (Deck3DSpec, Excitation3D, GroundMotion3D, Lane, Outp
                             Transverse3D, Vehicle3DSpec, VehiclePlacement3D)
 from .engine.three_d.model import CompiledModel3D, compile_scenario_3d, simulate_3d  # noqa: F401,E402
 from .specs.three_d import Bearing3D, SupportLine3D, Substructure3D  # noqa: F401,E402
+from .engine.model import simulate as _simulate_2d  # noqa: E402
+
+
+def simulate(scenario):  # noqa: F811
+    """Compile ``scenario`` into a fresh system and run it: a :class:`Scenario` in 2D, a
+    :class:`Scenario3D` in 3D (:func:`simulate_3d`)."""
+    if isinstance(scenario, Scenario3D):
+        return simulate_3d(scenario)
+    return _simulate_2d(scenario)

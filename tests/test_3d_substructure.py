@@ -479,8 +479,9 @@ def _cantilever_tip_mass_frequency(EI, m, L, M_tip):
 
     mu = M_tip / (m * L)
 
-    def ch(l):
-        return 1 + math.cos(l) * math.cosh(l) + mu * l * (math.cos(l) * math.sinh(l) - math.sin(l) * math.cosh(l))
+    def ch(lam):
+        c, s, ch_, sh = math.cos(lam), math.sin(lam), math.cosh(lam), math.sinh(lam)
+        return 1 + c * ch_ + mu * lam * (c * sh - s * ch_)
 
     lam = brentq(ch, 0.05, 1.875104)
     return lam**2 / L**2 * math.sqrt(EI / m) / (2 * math.pi)

@@ -8,7 +8,8 @@ Record: the built-in JRA 2017 L2 Type II horizontal synthetic as H1, the same re
 companion, incidence 30 degrees (3D); the 2D model gets H1 and the vertical.
 
 Prints ms per step, Newton iterations per step, Jacobian updates, the Python-callback share and
-the ratio 3D / 2D.
+the ratio 3D / 2D; ``3D-ps`` is the 3D model with ``iterate_tyre_slip=False`` (tyre slip committed
+once per step instead of repeating the step).
 
     python benchmarks/three_d.py [--duration 10] [--repeat 1]
 """
@@ -42,7 +43,7 @@ def records():
     return h1, h2, default_record("vertical")
 
 
-def scenario_3d(duration):
+def scenario_3d(duration, iterate_tyre_slip=True):
     rv3, lib = _load("reference_viaduct_3d"), _load("vehicle_library_3d")
     h1, h2, v = records()
     veh = tuple(vx.VehiclePlacement3D(vehicle=lib.make_vehicle_3d(kind, name), lane=lane, entry_time=t0,
@@ -50,7 +51,7 @@ def scenario_3d(duration):
                 for name, kind, lane, t0 in FLEET)
     return vx.Scenario3D(deck=rv3.deck(), substructure=rv3.substructure(), vehicles=veh, duration=duration, dt=1e-3,
                          excitation=vx.Excitation3D.uniform(longitudinal=h1, transverse=h2, vertical=v, incidence_deg=30.0),
-                         name="benchmark_3d")
+                         iterate_tyre_slip=iterate_tyre_slip, name="benchmark_3d")
 
 
 def scenario_2d(duration):
@@ -65,7 +66,10 @@ def scenario_2d(duration):
 
 def run_case(kind, duration):
     t0 = time.perf_counter()
-    model = vx.compile_scenario_3d(scenario_3d(duration)) if kind == "3D" else vx.compile_scenario(scenario_2d(duration))
+    if kind == "2D":
+        model = vx.compile_scenario(scenario_2d(duration))
+    else:
+        model = vx.compile_scenario_3d(scenario_3d(duration, iterate_tyre_slip=kind == "3D"))
     t_build = time.perf_counter() - t0
     m = model.run().meta
     return {"model": kind, "build_s": t_build, "wall_s": m["wall_time_s"], "steps": m["steps"],
@@ -81,7 +85,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     best = {}
     for _ in range(a.repeat):
-        for kind in ("3D", "2D"):
+        for kind in ("3D", "2D", "3D-ps"):
             r = run_case(kind, a.duration)
             if kind not in best or r["wall_s"] < best[kind]["wall_s"]:
                 best[kind] = r
@@ -91,6 +95,7 @@ def main(argv=None):
         print(f"{r['model']:<6} {r['coords']:>6} {r['steps']:>6} {r['build_s']:>9.2f} {r['wall_s']:>9.2f} {r['ms_per_step']:>8.3f} "
               f"{r['newton_per_step']:>11.2f} {r['jacobians']:>9d} {100 * r['python_share']:>6.1f}% {r['switches']:>8d}")
     print(f"ratio 3D / 2D wall time per step: {best['3D']['ms_per_step'] / best['2D']['ms_per_step']:.2f}")
+    print(f"(3D-ps: tyre slip committed per step instead of iterated: {best['3D-ps']['ms_per_step'] / best['2D']['ms_per_step']:.2f} x 2D)")
     return best
 
 

@@ -172,11 +172,14 @@ def test_rollover_threshold():
     assert saf["overturn_angle"] == pytest.approx(math.atan(1.0 / 1.6)) and not saf["overturned"]
 
 
-def test_sliding_before_rollover_at_mu_g():
+@pytest.mark.parametrize("iterate", [False, True])
+def test_sliding_before_rollover_at_mu_g(iterate):
     """mu = 0.3 < b/(2h) = 0.625: all four tyres slide in the same step first when the lateral
-    ground acceleration reaches mu g, within 3 % (measured +0.42 %); no wheel lifts."""
+    ground acceleration reaches mu g, within 3 % (measured +0.56 % with the slip committed per
+    step, +0.42 % with iterated steps); no wheel lifts."""
     mu, j = 0.3, 1.0
     _, sc = _ramp_scenario(mu=mu, j=j, a_stop=1.1 * mu * G)
+    sc = sc.replace(iterate_tyre_slip=iterate)
     res = vx.simulate_3d(sc)
     slip = np.array([res[f"vehicle/v/{w}/lateral_slip"] for w in WHEELS])
     all_slide = np.all(np.abs(np.diff(slip, axis=1)) > 1e-12, axis=0)

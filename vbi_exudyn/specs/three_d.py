@@ -570,6 +570,11 @@ class Scenario3D:
     excitation : Excitation3D, optional
     solver : SolverSpec
     outputs : Output3DSpec
+    iterate_tyre_slip : bool
+        True (default): the step is repeated after a tyre slid, as in 2D; False: the slip is
+        committed once per converged step (PostStep), so the tyre force may exceed mu N for one
+        step: about 1.7x faster while vehicles slide (3D benchmark), but body acceleration peaks
+        during sliding came out 2.6 % higher than with iterated steps (measured).
     substructure : Substructure3D, optional
         Piers and 3D bearings per support line; ``None``: the deck sits on the core's supports
         of ``deck.supports`` (on the deck axis, with a torsion fork).
@@ -587,6 +592,7 @@ class Scenario3D:
     solver: SolverSpec = field(default_factory=SolverSpec)
     outputs: Output3DSpec = field(default_factory=Output3DSpec)
     substructure: Optional[Substructure3D] = None
+    iterate_tyre_slip: bool = True
     name: str = "scenario3d"
 
     def __post_init__(self):

@@ -9,9 +9,13 @@ and horizontal (deck point - body point at road level under the wheel, x longitu
 lateral); a wheel without unsprung mass has one with all three directions.
 
 PostNewton works on the converged step: unilateral active set (lift-off when the contact force
-becomes tensile, landing on penetration) and the combined tyre friction limit
-|(F_x, F_z)| <= mu N (return mapping of the elastic horizontal force: the excess moves the
-contact point, i.e. the spring offset / marker position, and the step is repeated).
+becomes tensile, landing on penetration; the step is repeated). The combined tyre friction limit
+|(F_x, F_z)| <= mu N is a return mapping of the elastic horizontal force: the excess moves the
+contact point (the spring offset / marker position). With ``iterate_slip`` (default) it is applied
+in PostNewton and the step repeated, as in 2D; without, the slip is committed once per converged
+step in PostStep and the tyre force may exceed mu N within that step (measured: 3D benchmark
+1.7x faster; gross sliding onset +0.56 % instead of +0.42 % of mu g; body acceleration peaks
+while sliding 2.6 % higher).
 
 Connector convention: f = k (p1 - p0 - offset) + d (v1 - v0) acts as -f on the vehicle
 (marker 1); the contact force is compression positive, N = -f_y.
@@ -40,8 +44,9 @@ _POS = exu.OutputVariableType.Position
 
 class ContactSet3D:
     def __init__(self, mbs, *, deck: BuiltDeck3D, approach: Ground3D, exit_: Ground3D, vehicles: List[BuiltVehicle3D],
-                 deck_length: float, duration: float, dt: float, unilateral: bool):
+                 deck_length: float, duration: float, dt: float, unilateral: bool, iterate_slip: bool = True):
         self.deck = deck
+        self.iterate_slip = iterate_slip
         self.L = float(deck_length)
         self.unilateral = unilateral
         self.dt = dt
@@ -236,8 +241,14 @@ class ContactSet3D:
             self.lift_events += int(lift.sum())
             self.switches += int(lift.sum() + land.sum())
             changed = bool(lift.any() or land.any())
-        # combined tyre friction: return mapping of the elastic horizontal force (the damper part
-        # would make the repeated step overshoot again)
+        if self.iterate_slip and self._return_map(mbs, f, N):
+            changed = True
+        return DISCONTINUOUS_REPEAT if changed else 0.0
+
+    def _return_map(self, mbs, f, N) -> int:
+        """Combined tyre friction |(F_x, F_z)| <= mu N: return mapping of the elastic horizontal force
+        (the damper part would make a repeated step overshoot again); returns the number of tyres
+        that slid (their contact points moved)."""
         lim = self.mu * np.maximum(N, 0.0)
         near = self.in_contact & (np.hypot(f[:, 0], f[:, 2]) > 0.9 * lim)
         slid = 0
@@ -256,7 +267,11 @@ class ContactSet3D:
                 xi = float(np.asarray(mbs.GetMarkerParameter(m0, "localPosition"))[0]) + 0.5 * self.deck.element_length[self.location[c]]
             self._set_position(mbs, c, xi)
             slid += 1
-        if slid:
-            self.slide_events += slid
-            changed = True
-        return DISCONTINUOUS_REPEAT if changed else 0.0
+        self.slide_events += slid
+        return slid
+
+    def commit_slip(self, mbs) -> None:
+        """PostStep: commit the tyre slip of the converged step (when steps are not iterated)."""
+        if not self.iterate_slip:
+            f = self.forces(mbs)
+            self._return_map(mbs, f, -f[:, 1])

@@ -114,7 +114,7 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
         first, last = scenario.ground_groups[0], scenario.ground_groups[-1]
         contacts = ContactSet3D(mbs, deck=deck, approach=grounds[first], exit_=grounds[last], vehicles=vehicles,
                                 deck_length=L, duration=scenario.duration, dt=scenario.dt,
-                                unilateral=scenario.contact == "unilateral")
+                                unilateral=scenario.contact == "unilateral", iterate_slip=scenario.iterate_tyre_slip)
     mbs.Assemble()
     n = mbs.systemData.ODE2Size()
     deck.coord_index = np.array([mbs.systemData.GetNodeLTGODE2(nd)[0] for nd in deck.nodes], dtype=int)
@@ -308,8 +308,10 @@ def _run(model: CompiledModel3D) -> Results:
         hooks.pre_step.append(drive_ground)
     if cs is not None:
         hooks.pre_step.append(lambda mbs_, t: cs.place(mbs_, t))
-        if cs.unilateral or np.any(np.isfinite(cs.mu)):
+        if cs.unilateral or (cs.iterate_slip and np.any(np.isfinite(cs.mu))):
             hooks.post_newton.append(lambda mbs_, t: cs.post_newton(mbs_))
+        if not cs.iterate_slip and np.any(np.isfinite(cs.mu)):
+            hooks.post_step.append(lambda mbs_, t: cs.commit_slip(mbs_))
     state = {"step": 0, "nonfinite": None}
     qb, vb, ab = np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1)
 

@@ -1,8 +1,9 @@
 """Performance suite (issue 7): every case in its own fresh process, measured side by side in one run.
 
 For each case: wall time, ms per step, Newton iterations per step, Jacobian updates, share of wall
-time in Python callbacks (PreStep/PostNewton/PostStep hooks; Python user functions inside Newton,
-e.g. hinge laws, are not in that share), peak memory (max RSS of the process), and:
+time in Python step hooks (PreStep/PostNewton/PostStep) and, separately, in the Python spring user
+functions called inside Newton (hinge laws, bearing friction; timed by wrapping them), peak memory
+(max RSS of the process), and:
 * bridge alone (the 3-span reference viaduct, flexible piers with hinges, bearings), 20 s record,
   vs the same model in OpenSeesPy at the same dt with its fastest system of equations;
 * the reference seismic VBI case (viaduct, 10 vehicles in traffic, 20 s record, dt 1 ms):
@@ -24,7 +25,30 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
+def _time_user_functions():
+    """Wrap the Python spring user functions (hinge laws, bearing friction) with a clock so their
+    share inside Newton is measured too (adds ~0.1 us per call)."""
+    from vbi_exudyn.engine import hinge, substructure
+
+    spent = [0.0]
+    clock = time.perf_counter
+
+    def timed(uf):
+        def g(*a):
+            t0 = clock()
+            r = uf(*a)
+            spent[0] += clock() - t0
+            return r
+        return g
+
+    py_uf, bm_uf = hinge._python_uf, substructure.BearingMonitor._uf
+    hinge._python_uf = lambda hs, j, f: timed(py_uf(hs, j, f))
+    substructure.BearingMonitor._uf = lambda self, j: timed(bm_uf(self, j))
+    return spent
+
+
 def _vbi_case(kind, n_vehicles, elements_per_span, duration, dt, q):
+    uf_spent = _time_user_functions()
     import vbi_exudyn as vx
     from vbi_exudyn.defaults import default_half_car, default_viaduct
     from vbi_exudyn.records import default_record
@@ -40,7 +64,7 @@ def _vbi_case(kind, n_vehicles, elements_per_span, duration, dt, q):
     wall = time.perf_counter() - t0
     m = res.meta
     q.put(dict(case=kind, wall=wall, run=m["wall_time_s"], steps=m["steps"], newton=m["newton_iterations"] / m["steps"],
-               jac=m["jacobian_updates"], py=m["python_callback_s"] / m["wall_time_s"],
+               jac=m["jacobian_updates"], py=m["python_callback_s"] / m["wall_time_s"], uf=uf_spent[0] / m["wall_time_s"],
                rss=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0, coords=m["n_coordinates"],
                peak_P1=float(np.abs(res["pier/P1/top/ux_rel"]).max()), sim=duration))
 
@@ -59,7 +83,7 @@ def _opensees_case(system, duration, dt, q):
                             system=system)
     wall = time.perf_counter() - t0
     q.put(dict(case=f"opensees/{system}", wall=wall, run=ref["wall_time"], steps=ref["n_steps"], newton=float("nan"),
-               jac=0, py=float("nan"), rss=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+               jac=0, py=float("nan"), uf=float("nan"), rss=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
                coords=ref["n_equations"], peak_P1=float(np.abs(ref["pier_top_ux"][1]).max()), sim=duration))
 
 
@@ -104,10 +128,10 @@ def main(argv=None):
         r = run(_vbi_case, f"scaling deck elements={3 * n}", 0, n, T, 1e-3)
         te.append(r["run"])
         rows.append(r)
-    print(f"{'case':<34} {'wall[s]':>8} {'ms/step':>8} {'Newton':>7} {'Jacob.':>6} {'Python':>7} {'RSS[MB]':>8} {'coords':>6}  ratio / note")
+    print(f"{'case':<34} {'wall[s]':>8} {'ms/step':>8} {'Newton':>7} {'Jacob.':>6} {'hooks':>6} {'UFs':>5} {'RSS[MB]':>8} {'coords':>6}  ratio / note")
     for r in rows:
         print(f"{r['case']:<34} {r['wall']:8.2f} {1e3 * r['run'] / max(r['steps'], 1):8.3f} {r['newton']:7.2f} "
-              f"{r['jac']:6d} {100 * r['py']:6.0f}% {r['rss']:8.0f} {r['coords']:6d}  {r.get('ratio', '')} {r.get('note', '')}")
+              f"{r['jac']:6d} {100 * r['py']:5.0f}% {100 * r['uf']:4.0f}% {r['rss']:8.0f} {r['coords']:6d}  {r.get('ratio', '')} {r.get('note', '')}")
     pv = np.polyfit(np.log(nv[1:]), np.log(tv[1:]), 1)[0]
     pe = np.polyfit(np.log([3 * n for n in ne]), np.log(te), 1)[0]
     print(f"growth exponent: vehicles (5..20) {pv:.2f}, deck elements (60..240) {pe:.2f}")

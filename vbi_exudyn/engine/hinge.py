@@ -104,6 +104,15 @@ class HingeSet:
             self._hist = h
         return self._hist
 
+    def latest(self) -> np.ndarray:
+        """(4, n) rotation, moment, plastic rotation and dissipated energy of the committed state."""
+        r = np.empty((4, len(self.names)))
+        for g in self._groups:
+            st = g.state
+            r[0, g.idx], r[1, g.idx] = st["theta"], st["moment"]
+            r[2, g.idx], r[3, g.idx] = hb.plastic_rotation(st), hb.dissipated_energy(st)
+        return r
+
     def _channel(self, k: int, name: str) -> np.ndarray:
         if not self._states:
             return np.zeros(0)

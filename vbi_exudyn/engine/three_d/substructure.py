@@ -434,7 +434,7 @@ class BuiltSubstructure3D:
         hs = self.hinges
         sg = np.array([p.hinge_sign, p.hinge_sign, p.hinge_sign, 1.0])  # energy has no sign
         for d, hn in p.hinge_names.items():
-            r = hs._rec[-1][:, hs.index(hn)] * sg
+            r = hs.latest()[:, hs.index(hn)] * sg
             res[d] = tuple(float(x) for x in r)
         return res
 

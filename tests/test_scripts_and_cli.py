@@ -75,3 +75,14 @@ def test_same_inputs_same_numbers():
     a, b = vx.simulate(sc), vx.simulate(sc)
     for n in a.channels:
         np.testing.assert_array_equal(a[n], b[n])
+
+
+def test_cli_runs_a_3d_model_script(tmp_path, capsys):
+    """`vbi-exudyn run` hands a Scenario3D to the 3D engine; per-direction hinges are printed and the
+    stored results load back equal to the printed summary."""
+    rc = cli_main(["run", "models/reference_viaduct_3d.py", "--quick", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert rc == 0 and "hinge P1/hinge_z" in out and "pier/P1/top/ux_rel" in out
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    back = vx.Results.load(tmp_path)
+    assert back["pier/P1/top/ux_rel"].max() == pytest.approx(summary["channels"]["pier/P1/top/ux_rel"]["max"])

@@ -33,7 +33,7 @@ def _summary_table(results, patterns) -> str:
 
 
 def cmd_run(args) -> int:
-    from .engine.model import simulate
+    from . import simulate  # dispatches Scenario (2D) and Scenario3D
     from .model_script import build_from_script
     from .plots import default_plot, hysteresis_loops, seismic_plot
 
@@ -50,8 +50,11 @@ def cmd_run(args) -> int:
     print(_summary_table(res, ["pier/*/top/ux_rel", "pier/*/top/ax", "bearing/*/ux_rel", "deck/*/uy", "deck/*/ay",
                                "vehicle/*/body/ay", "vehicle/*/contact_force", "vehicle/*/lift_off"]))
     for name, h in res.meta.get("hinges", {}).items():
-        print(f"hinge {name}: ductility {h['ductility']:.2f}, residual rotation {1e3 * h['residual_rotation']:.3f} mrad, "
-              f"dissipated energy {h['dissipated_energy'] / 1e3:.1f} kJ")
+        # 2D: one hinge per pier; 3D: hinge_x / hinge_z per pier
+        for label, d in ([(name, h)] if "ductility" in h else
+                         [(f"{name}/{k}", v) for k, v in h.items() if isinstance(v, dict) and "ductility" in v]):
+            print(f"hinge {label}: ductility {d['ductility']:.2f}, residual rotation "
+                  f"{1e3 * d['residual_rotation']:.3f} mrad, dissipated energy {d['dissipated_energy'] / 1e3:.1f} kJ")
     if res.meta.get("unseated_bearings"):
         print(f"UNSEATING: relative displacement beyond the seat length at {', '.join(res.meta['unseated_bearings'])}")
     m = res.meta

@@ -30,3 +30,22 @@ def test_transverse_traffic_study_quick(tmp_path):
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert set(summary["moving_over_bridge_alone"]) >= {"P1_drift_x", "torsion_midspan2"}
     assert (tmp_path / "table.csv").read_text().startswith("case,")
+
+
+def test_kobe_two_components_stay_synchronous(shared_records):
+    """The real two-component option: both JMA Kobe components are cut at the same time, so the
+    record read back from the file at that time gives the same accelerations (exact), and the
+    incidence rotation mixes them as a plane rotation."""
+    import numpy as np
+
+    from vbi_exudyn.records import read_record
+
+    st = _study()
+    ex = st.excitation(0.0, 1.0, "kobe_jma")
+    g = next(iter(ex.groups.values()))
+    f = shared_records / "kobe1995_JMA_NS-EW_cms2_dt0.005.txt"
+    ns = read_record(f, dt=0.005, units="cm/s2", column=0)
+    ew = read_record(f, dt=0.005, units="cm/s2", column=1)
+    k0 = int(round((ns.duration - g.longitudinal.duration) / ns.dt))
+    np.testing.assert_array_equal(g.longitudinal.acc, ns.acc[k0:k0 + len(g.longitudinal.acc)])
+    np.testing.assert_array_equal(g.transverse.acc, ew.acc[k0:k0 + len(g.transverse.acc)])

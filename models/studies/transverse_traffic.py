@@ -31,7 +31,11 @@ from vbi_exudyn.records import default_record
 HERE = os.path.dirname(os.path.abspath(__file__))
 CASES = ("bridge_alone", "moving")
 PARAMETERS = {"case": "moving", "duration": 10.0, "dt": 1.0e-3, "elements_per_span": 20, "pier_elements": 8,
-              "incidence_deg": 30.0, "pga_scale": 1.0, "speed_kmh": 60.0}
+              "incidence_deg": 30.0, "pga_scale": 1.0, "speed_kmh": 60.0, "record": "jra"}
+#: ``record``: 'jra' = the built-in synthetic (H2 a delayed, scaled stand-in, plus its vertical companion);
+#: 'kobe_jma' = the real two horizontal components N-S / E-W of JMA Kobe 1995 from ../shared/records
+#: (no vertical component in that file), starting 1 s before its strong part
+RECORDS = ("jra", "kobe_jma")
 QUICK = {"duration": 1.0, "dt": 2.0e-3, "elements_per_span": 6, "pier_elements": 4}
 FLEET = (("car_L1", "passenger_car", "L1", 0.1), ("truck_L1", "two_axle_truck", "L1", 0.6),
          ("car_L2", "passenger_car", "L2", 0.2), ("truck_L2", "two_axle_truck", "L2", 0.7))
@@ -45,14 +49,32 @@ def _load(name):
     return mod
 
 
-def excitation(incidence_deg: float, pga_scale: float) -> vx.Excitation3D:
+def excitation(incidence_deg: float, pga_scale: float, record: str = "jra") -> vx.Excitation3D:
+    if record not in RECORDS:
+        raise vx.SpecError("record", record, f"must be one of {RECORDS}")
+    if record == "kobe_jma":
+        from vbi_exudyn.records import read_record
+        from vbi_exudyn.records.intensity import _husid
+        from vbi_exudyn.vbi_study.cases import SHARED_RECORDS, SHARED_RECORDS_DIR
+
+        f, kw = SHARED_RECORDS["kobe_jma_ns"]
+        path = SHARED_RECORDS_DIR / f
+        if not path.is_file():
+            raise vx.SpecError("records.file", str(path), "the shared Kobe JMA record is missing")
+        ns = read_record(path, name="kobe_jma_ns", **kw).scaled(pga_scale)
+        ew = read_record(path, name="kobe_jma_ew", **{**kw, "column": 1}).scaled(pga_scale)
+        # one window for both components (they must stay synchronous): from 1 s before the N-S 5 % Arias time
+        h = _husid(ns)
+        t0 = max(0.0, round((float(np.interp(0.05, h / h[-1], ns.time)) - 1.0) / ns.dt) * ns.dt)
+        ns, ew = ns.trimmed(t0, ns.duration), ew.trimmed(t0, ew.duration)
+        return vx.Excitation3D.uniform(longitudinal=ns, transverse=ew, incidence_deg=incidence_deg)
     h1 = default_record("horizontal").scaled(pga_scale)
     h2 = h1.delayed(2.5).trimmed(0.0, h1.duration).scaled(0.8)
     return vx.Excitation3D.uniform(longitudinal=h1, transverse=h2, vertical=default_record("vertical").scaled(pga_scale),
                                    incidence_deg=incidence_deg)
 
 
-def build(*, case, duration, dt, elements_per_span, pier_elements, incidence_deg, pga_scale, speed_kmh):
+def build(*, case, duration, dt, elements_per_span, pier_elements, incidence_deg, pga_scale, speed_kmh, record="jra"):
     """One case as a :class:`vbi_exudyn.Scenario3D`."""
     if case not in CASES:
         raise vx.SpecError("case", case, f"must be one of {CASES}")
@@ -65,7 +87,7 @@ def build(*, case, duration, dt, elements_per_span, pier_elements, incidence_deg
                     for name, kind, lane, t0 in FLEET)
     return vx.Scenario3D(deck=rv3.deck(elements_per_span=elements_per_span),
                          substructure=rv3.substructure(pier_elements=pier_elements), vehicles=veh, duration=duration,
-                         dt=dt, excitation=excitation(incidence_deg, pga_scale), name=f"transverse_{case}")
+                         dt=dt, excitation=excitation(incidence_deg, pga_scale, record), name=f"transverse_{case}")
 
 
 def metrics(res: vx.Results) -> dict:
@@ -101,11 +123,11 @@ def run_cases(*, quick: bool = False, **overrides) -> list:
     return rows
 
 
-def run_study(out_dir, *, executor="local", workers=None, scheduler=None, resume=False, quick=False):
+def run_study(out_dir, *, executor="local", workers=None, scheduler=None, resume=False, quick=False, **overrides):
     """Runs both cases in this process (two runs need no pool) and writes table.csv and summary.json."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    rows = run_cases(quick=quick)
+    rows = run_cases(quick=quick, **overrides)
     keys = sorted({k for r in rows for k in r}, key=lambda k: (k != "case", k))
     tmp = out / "table.csv.tmp"
     with open(tmp, "w", newline="") as f:
@@ -126,6 +148,9 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", required=True)
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--record", default="jra", choices=RECORDS)
+    ap.add_argument("--duration", type=float, default=None)
     a = ap.parse_args()
-    for r in run_study(a.out, quick=a.quick):
+    ov = {"record": a.record, **({"duration": a.duration} if a.duration else {})}
+    for r in run_study(a.out, quick=a.quick, **ov):
         print(r)

@@ -63,13 +63,19 @@ class Recorder:
             self.tables[src] = (ch, idx, wts, used)
             self.raw[src] = np.empty((n_records, len(used)))
         self.const = np.array(self._const)
-        self.data = np.zeros((n_records, nc))
+        # computed (nonlinear) channels only; the linear ones are formed from self.raw at the end
+        self._comp_cols = {}
+        col = 0
+        for first, cnt, _ in self._funcs:
+            self._comp_cols[first] = col
+            col += cnt
+        self.data = np.empty((n_records, col))
         self.time = np.empty(n_records)
         self.count = 0
 
     def record(self, t: float, q_ext, v_ext, a_ext) -> None:
         if self.count >= len(self.time):  # adaptive steps may add records
-            self.data = np.concatenate([self.data, np.zeros_like(self.data)])
+            self.data = np.concatenate([self.data, np.empty_like(self.data)])
             self.time = np.concatenate([self.time, np.empty_like(self.time)])
             for src in self.raw:
                 self.raw[src] = np.concatenate([self.raw[src], np.empty_like(self.raw[src])])
@@ -79,20 +85,26 @@ class Recorder:
             self.raw[src][k] = states[src][used]
         if self._funcs:
             row = self.data[k]
+            cols = self._comp_cols
             for first, cnt, f in self._funcs:
-                row[first:first + cnt] = f(q_ext, v_ext, a_ext)
+                c0 = cols[first]
+                row[c0:c0 + cnt] = f(q_ext, v_ext, a_ext)
         self.time[k] = t
         self.count += 1
 
     def channels(self):
+        """(time, {name: array}, {name: unit}); builds each channel once and releases the buffers."""
         n = self.count
-        data = self.data[:n].copy()
+        out = {}
         for src, (ch, idx, wts, used) in self.tables.items():
             raw = np.concatenate([self.raw[src][:n], np.zeros((n, 1))], axis=1)
-            data[:, ch] = np.einsum("rw,trw->tr", wts, raw[:, idx])
-        lin = np.zeros(len(self.names), dtype=bool)
-        for src, (ch, *_rest) in self.tables.items():
-            lin[ch] = True
-        data[:, lin] += self.const[lin]
-        return self.time[:n].copy(), {name: data[:, k].copy() for k, name in enumerate(self.names)}, \
-            dict(zip(self.names, self.units))
+            for r, k in enumerate(ch):
+                out[k] = raw[:, idx[r]] @ wts[r] + self.const[k]
+            del raw
+        for first, cnt, _ in self._funcs:
+            c0 = self._comp_cols[first]
+            for j in range(cnt):
+                out[first + j] = self.data[:n, c0 + j].copy()
+        t = self.time[:n].copy()
+        self.raw, self.data = {}, np.empty((0, self.data.shape[1]))
+        return t, {name: out[k] for k, name in enumerate(self.names)}, dict(zip(self.names, self.units))

@@ -13,7 +13,15 @@ with contextlib.redirect_stdout(io.StringIO()):  # silence the import banner
     import exudyn as exu  # noqa: E402
     from exudyn import itemInterface as eii  # noqa: E402
 
-__all__ = ["exu", "eii", "new_system", "simulation_settings"]
+__all__ = ["exu", "eii", "new_system", "simulation_settings", "add_object"]
+
+
+def add_object(mbs, cls, **kw) -> int:
+    """``mbs.AddObject(cls(**kw))`` with its visualization switched off (batch runs draw nothing)."""
+    vcls = getattr(eii, "V" + cls.__name__, None)
+    if vcls is not None:
+        kw.setdefault("visualization", vcls(show=False))
+    return int(mbs.AddObject(cls(**kw)))
 
 
 def new_system():

@@ -23,12 +23,7 @@ from .hinge import HingeSet, add_hinges
 from .hooks import StepHooks
 from ..specs.deck import DeckSpec, SupportSpec
 from ..specs.pier import PierSpec
-
-def _add(mbs, cls, **kw):
-    vcls = getattr(eii, "V" + cls.__name__, None)
-    if vcls is not None:
-        kw.setdefault("visualization", vcls(show=False))
-    return int(mbs.AddObject(cls(**kw)))
+from ._exu import add_object as _add
 
 
 @dataclass

@@ -23,16 +23,10 @@ import numpy as np
 
 from .._exu import eii, exu
 from ...specs.three_d import Deck3DSpec
+from .._exu import add_object as _add
 
 NODE_DOFS = 9
 RYZ, RZY = 5, 7  # node coordinates tied by a fork support (rotation about x)
-
-
-def _add(mbs, cls, **kw):
-    vcls = getattr(eii, "V" + cls.__name__, None)
-    if vcls is not None:
-        kw.setdefault("visualization", vcls(show=False))
-    return int(mbs.AddObject(cls(**kw)))
 
 
 @dataclass

@@ -21,17 +21,11 @@ import numpy as np
 
 from .._exu import eii
 from ...specs.three_d import VehiclePlacement3D
+from .._exu import add_object as _add
 
 #: [Hz] of the horizontal body-wheel link (wheel mass on the link stiffness), damped at LINK_DAMPING
 LINK_FREQUENCY = 60.0
 LINK_DAMPING = 0.5
-
-
-def _add(mbs, cls, **kw):
-    vcls = getattr(eii, "V" + cls.__name__, None)
-    if vcls is not None:
-        kw.setdefault("visualization", vcls(show=False))
-    return int(mbs.AddObject(cls(**kw)))
 
 
 @dataclass

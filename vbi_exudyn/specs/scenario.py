@@ -198,16 +198,7 @@ class Scenario:
 
     def max_contact_time_step(self) -> float:
         """Largest dt [s] resolving the stiffest wheel/contact mode with enough steps."""
-        dt = math.inf
-        for p in self.vehicles:
-            v = p.vehicle
-            for a in v.axles:
-                if a.unsprung_mass > 0:
-                    w = math.sqrt((a.k_tyre + a.k_suspension) / a.unsprung_mass)
-                else:
-                    w = math.sqrt(a.k_suspension / (v.body_mass / len(v.axles)))
-                dt = min(dt, 2.0 * math.pi / w / STEPS_PER_CONTACT_PERIOD)
-        return dt
+        return contact_time_step(p.vehicle for p in self.vehicles)
 
     @property
     def n_steps(self) -> int:
@@ -218,3 +209,17 @@ class Scenario:
         import dataclasses
 
         return dataclasses.replace(self, **changes)
+
+
+def contact_time_step(vehicles) -> float:
+    """Largest dt [s] that resolves the stiffest wheel/contact mode of ``vehicles`` (VehicleSpec)
+    with STEPS_PER_CONTACT_PERIOD steps per period (inf without vehicles)."""
+    dt = math.inf
+    for v in vehicles:
+        for a in v.axles:
+            if a.unsprung_mass > 0:
+                w = math.sqrt((a.k_tyre + a.k_suspension) / a.unsprung_mass)
+            else:
+                w = math.sqrt(a.k_suspension / (v.body_mass / len(v.axles)))
+            dt = min(dt, 2.0 * math.pi / w / STEPS_PER_CONTACT_PERIOD)
+    return dt

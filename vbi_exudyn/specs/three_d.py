@@ -22,7 +22,7 @@ import numpy as np
 from ..errors import SpecError, check_nonnegative, check_positive
 from .deck import SupportSpec, pinned, roller
 from .excitation import _check_motion
-from .scenario import CONTACT_MODES, STEPS_PER_CONTACT_PERIOD, SolverSpec
+from .scenario import CONTACT_MODES, STEPS_PER_CONTACT_PERIOD, SolverSpec, contact_time_step
 from .travel import SpeedProfile, VehiclePlacement
 from .vehicles import VehicleSpec
 
@@ -667,16 +667,8 @@ class Scenario3D:
         return tuple(s.ground for s in self.deck.supports)
 
     def max_contact_time_step(self) -> float:
-        dt = math.inf
-        for p in self.vehicles:
-            v = p.vehicle.base
-            for a in v.axles:
-                if a.unsprung_mass > 0:
-                    w = math.sqrt((a.k_tyre + a.k_suspension) / a.unsprung_mass)
-                else:
-                    w = math.sqrt(a.k_suspension / (v.body_mass / len(v.axles)))
-                dt = min(dt, 2.0 * math.pi / w / STEPS_PER_CONTACT_PERIOD)
-        return dt
+        """Largest dt [s] resolving the stiffest wheel/contact mode (as the 2D Scenario)."""
+        return contact_time_step(p.vehicle.base for p in self.vehicles)
 
     @property
     def n_steps(self) -> int:

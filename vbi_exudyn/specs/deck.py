@@ -122,6 +122,15 @@ def friction_bearing(*, mu: float, k_stick: float, **kw) -> SupportSpec:
     return SupportSpec(kind="friction", mu=mu, k_stick=k_stick, **kw)
 
 
+def check_support_names(field: str, supports) -> Tuple[str, ...]:
+    """Support names (``s<i>`` for unnamed ones); SpecError on a duplicate or a '/' in a name."""
+    names = tuple(s.name or f"s{i}" for i, s in enumerate(supports))
+    for n in names:
+        if names.count(n) > 1 or "/" in n:
+            raise SpecError(field, n, "support names must be unique and contain no '/'")
+    return names
+
+
 @dataclass(frozen=True)
 class DeckSpec:
     """Continuous multi-span 2D girder.
@@ -191,14 +200,11 @@ class DeckSpec:
         if not any(s.kind in ("pinned", "elastomeric", "friction") or (s.kind == "spring" and s.kx > 0) or s.gap is not None
                    for s in sup):
             raise SpecError("deck.supports", [s.kind for s in sup], "nothing restrains the deck longitudinally")
-        names = [s.name or f"s{i}" for i, s in enumerate(sup)]
-        for n in names:
-            if names.count(n) > 1 or "/" in n:
-                raise SpecError("deck.supports.name", n, "support names must be unique and contain no '/'")
+        check_support_names("deck.supports.name", sup)
 
     @property
     def support_names(self) -> Tuple[str, ...]:
-        return tuple(s.name or f"s{i}" for i, s in enumerate(self.supports))
+        return check_support_names("deck.supports.name", self.supports)
 
     @property
     def length(self) -> float:

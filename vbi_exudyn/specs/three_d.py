@@ -20,7 +20,7 @@ from typing import Mapping, Optional, Tuple
 import numpy as np
 
 from ..errors import SpecError, check_nonnegative, check_positive
-from .deck import SupportSpec, pinned, roller
+from .deck import SupportSpec, check_support_names, pinned, roller
 from .excitation import _check_motion
 from .scenario import CONTACT_MODES, STEPS_PER_CONTACT_PERIOD, SolverSpec, contact_time_step
 from .travel import SpeedProfile, VehiclePlacement
@@ -195,14 +195,11 @@ class Deck3DSpec:
         object.__setattr__(self, "transverse", tr)
         if not any(s.kind in ("pinned", "elastomeric") or (s.kind == "spring" and s.kx > 0) for s in sup):
             raise SpecError("deck3d.supports", [s.kind for s in sup], "nothing restrains the deck longitudinally")
-        snames = self.support_names
-        for n in snames:
-            if snames.count(n) > 1 or "/" in n:
-                raise SpecError("deck3d.supports.name", n, "support names must be unique and contain no '/'")
+        check_support_names("deck3d.supports.name", sup)
 
     @property
     def support_names(self) -> Tuple[str, ...]:
-        return tuple(s.name or f"s{i}" for i, s in enumerate(self.supports))
+        return check_support_names("deck3d.supports.name", self.supports)
 
     @property
     def length(self) -> float:

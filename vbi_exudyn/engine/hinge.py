@@ -42,11 +42,46 @@ def _supports_symbolic(law) -> bool:
     return hasattr(law, "symbolic_trial")
 
 
+#: groups up to this size without internal state variables commit with Python floats: for a
+#: few hinges the numpy call overhead (~12 us per commit) dominates the arithmetic
+SCALAR_COMMIT_MAX = 8
+
+
+def _stateless(law) -> bool:
+    """True if the law's state is only (theta, moment, work): commit = trial moment + work."""
+    return law.fields == hb._COMMON_FIELDS
+
+
 @dataclass
 class _Group:
     law: object
     idx: np.ndarray  # positions of the group's hinges in the HingeSet order
-    state: hb.State
+    _state: hb.State
+    scalar: object = None  # scalar trial f(row, theta) when the group commits with Python floats
+    rows: list = None  # scalar path: committed (theta, moment, work) per hinge
+    samples: list = field(default_factory=list)  # committed states (numpy) or flat row tuples (scalar)
+
+    @property
+    def state(self) -> hb.State:
+        if self.scalar is not None:
+            th, m, w = (np.array(c, dtype=float) for c in zip(*self.rows))
+            return hb.State(self.law, hb._frozen({"theta": th, "moment": m, "work": w}))
+        return self._state
+
+    @state.setter
+    def state(self, st: hb.State) -> None:
+        self._state = st
+
+    def sample(self):
+        return tuple(v for r in self.rows for v in r) if self.scalar is not None else self._state
+
+    def commit_scalar(self, theta: list) -> None:
+        f, rows = self.scalar, self.rows
+        for j, th in enumerate(theta):
+            r = rows[j]
+            m = f(r, th)
+            # the same operations as hb.commit, so both paths give identical numbers
+            rows[j] = (th, m, r[2] + 0.5 * (r[1] + m) * (th - r[0]))
 
 
 @dataclass
@@ -64,7 +99,6 @@ class HingeSet:
     _groups: List[_Group] = field(default_factory=list, repr=False)
     _rows: List[tuple] = field(default_factory=list, repr=False)
     _t: List[float] = field(default_factory=list, repr=False)
-    _states: List[tuple] = field(default_factory=list, repr=False)  # group states per sample
     _hist: np.ndarray = field(default=None, repr=False)  # (nsamples, 4, n), built on first access
     _hooks: object = field(default=None, repr=False)
     _objects: list = field(default_factory=list, repr=False)
@@ -88,15 +122,20 @@ class HingeSet:
 
     def _history(self) -> np.ndarray:
         """(nsamples, 4, n) rotation, moment, plastic rotation, dissipated energy (built once)."""
-        if self._hist is None or len(self._hist) != len(self._states):
-            n, ns = len(self.names), len(self._states)
+        ns = len(self._t)
+        if self._hist is None or len(self._hist) != ns:
+            n = len(self.names)
             h = np.empty((ns, 4, n))
-            for gi, g in enumerate(self._groups):
-                sts = [st[gi] for st in self._states]
-                # one State over all samples: the law's functions are elementwise
-                data = {f: np.concatenate([s_.data[f] for s_ in sts]) for f in sts[0].data} if sts else {}
-                if not sts:
+            for g in self._groups:
+                if not g.samples:
                     continue
+                if g.scalar is not None:
+                    # flat (theta, moment, work) per hinge and sample -> fields of shape (ns * ng,)
+                    a = np.asarray(g.samples, dtype=float).reshape(ns, len(g.idx), 3)
+                    data = {f: a[:, :, k].reshape(-1) for k, f in enumerate(hb._COMMON_FIELDS)}
+                else:
+                    # one State over all samples: the law's functions are elementwise
+                    data = {f: np.concatenate([s_.data[f] for s_ in g.samples]) for f in g.samples[0].data}
                 big = hb.State(g.law, data)
                 cols = [big["theta"], big["moment"], hb.plastic_rotation(big), hb.dissipated_energy(big)]
                 for k, c in enumerate(cols):
@@ -114,7 +153,7 @@ class HingeSet:
         return r
 
     def _channel(self, k: int, name: str) -> np.ndarray:
-        if not self._states:
+        if not self._t:
             return np.zeros(0)
         return self._history()[:, k, self.index(name)].copy()
 
@@ -183,18 +222,23 @@ class HingeSet:
         return th + self._offset if with_offset else th
 
     def _record(self, t):
-        # committed states are immutable: keeping references is enough (channels built on access)
+        # committed states are immutable: keeping references (or row tuples) is enough
         if self._t and float(t) == self._t[-1]:
             # Exudyn also calls PostStep once at the initial time: keep one sample per time
             self._t.pop()
-            self._states.pop()
+            for g in self._groups:
+                g.samples.pop()
         self._t.append(float(t))
-        self._states.append(tuple(g.state for g in self._groups))
+        for g in self._groups:
+            g.samples.append(g.sample())
 
     def _refresh_uf_inputs(self):
         sym = self._var_names
         for g in self._groups:
-            rows = list(zip(*[g.state.data[f].tolist() for f in g.law.fields]))
+            if g.scalar is not None:
+                rows = g.rows
+            else:
+                rows = list(zip(*[g.state.data[f].tolist() for f in g.law.fields]))
             for i, row in zip(g.idx.tolist(), rows):
                 self._rows[i] = row
                 vn = sym.get(i) if sym else None
@@ -207,7 +251,10 @@ class HingeSet:
             self._bind(mbs)
         th = self._read(mbs)
         for g in self._groups:
-            g.state = hb.commit(g.state, th[g.idx])
+            if g.scalar is not None:
+                g.commit_scalar(th[g.idx].tolist())
+            else:
+                g.state = hb.commit(g.state, th[g.idx])
         self._refresh_uf_inputs()
         self._record(t)
 
@@ -292,7 +339,11 @@ def add_hinges(mbs, hooks: StepHooks, specs: Sequence, marker_pairs: Sequence, n
     for j, law in enumerate(specs):
         by_law.setdefault(law, []).append(j)
     for law, idx in by_law.items():
-        hs._groups.append(_Group(law=law, idx=np.asarray(idx, dtype=int), state=hb.initial_state(law, len(idx))))
+        g = _Group(law=law, idx=np.asarray(idx, dtype=int), _state=hb.initial_state(law, len(idx)))
+        if _stateless(law) and len(idx) <= SCALAR_COMMIT_MAX:
+            g.scalar = law.scalar_trial()
+            g.rows = [(0.0, 0.0, 0.0)] * len(idx)
+        hs._groups.append(g)
     hs._rows.extend([None] * n)
 
     prefix = f"vbiHinge{next(_instance_counter)}"

@@ -60,6 +60,7 @@ class CompiledModel:
     n_coordinates: int = 0
     _monitor: object = field(default=None, repr=False)
     _ran: bool = False
+    _keepalive: list = field(default_factory=list, repr=False)  # symbolic user functions of the system
     _static_q: np.ndarray = None
 
     @property
@@ -261,8 +262,14 @@ def _static_stage(model: CompiledModel) -> None:
     model._static_q = q
 
 
-def _ground_drivers(scenario, sub: BuiltSubstructure):
-    """(ground, u(t) -> (ux, uy)) for every moving ground node."""
+def _ground_drivers(scenario, sub: BuiltSubstructure, mbs, keepalive: list):
+    """Drive every moving ground node; returns the Python PreStep drivers still needed.
+
+    A record excitation becomes symbolic offset functions of time (evaluated in C++, no Python per
+    step); a user-given ``ground_displacement`` callable stays a Python PreStep driver
+    [(ground, u(t) -> (ux, uy))].
+    """
+    from .ground_motion import add_symbolic_offset
     from .substructure import ground_keys
 
     drivers = []
@@ -286,26 +293,64 @@ def _ground_drivers(scenario, sub: BuiltSubstructure):
                 continue
             seen.add(k)
             grp = ex.groups[scenario.deck.supports[i].ground]
-            delay = xs[i] / ex.wave_speed if ex.wave_speed else 0.0
-            # the exact ground displacement tabulated on the step grid (adaptive sub-steps evaluate it)
-            dt = scenario.dt
-            grid = np.arange(scenario.n_steps + 3) * dt
-            tx, ty = grp.displacement(np.minimum(grid, scenario.duration) - delay)
-            tx, ty = tx.tolist(), ty.tolist()
-
-            def u(t, grp=grp, delay=delay, tx=tx, ty=ty, dt=dt):
-                k = int(round(t / dt))
-                if abs(k * dt - t) <= 1e-9 * dt and k < len(tx):
-                    return tx[k], ty[k]
-                ux, uy = grp.displacement(np.array([t - delay]))
-                return float(ux[0]), float(uy[0])
-
-            drivers.append((sub.grounds[k], u))
+            shift = (xs[i] / ex.wave_speed if ex.wave_speed else 0.0) + grp.delay
+            g = sub.grounds[k]
+            # held after the scenario's end: the solver evaluates one step beyond it
+            for conn, motion in ((g.drive_x, grp.longitudinal), (g.drive_y, grp.vertical)):
+                add_symbolic_offset(mbs, conn, motion, shift=shift, t_hold=scenario.duration, keepalive=keepalive)
     return drivers
 
 
+def _bearing_channels(rec: Recorder, sub: BuiltSubstructure, mon) -> None:
+    """Normal and shear force and unseating flag of every bearing.
+
+    Linear in the state and multipliers except for stoppers, friction and the unseating latch:
+    those are derived from the recorded histories after the run, friction from the committed
+    slip and the slip limit of each step (the only per-step Python values).
+    """
+    fr = {k: j for j, k in enumerate(mon.friction)}
+    for k, b in enumerate(sub.bearings):
+        key = f"bearing/{b.name}"
+        iy, ix = [mon.iy_d[k], mon.iy_s[k]], [mon.ix_d[k], mon.ix_s[k]]
+        if mon.v_con[k]:
+            rec.linear(f"{key}/normal_force", "N", "ae", [mon.v_ae[k]], [-1.0])
+        else:
+            rec.linear_terms(f"{key}/normal_force", "N", [("q", iy, [-mon.ky[k], mon.ky[k]]),
+                                                          ("v", iy, [-mon.cy[k], mon.cy[k]])])
+        if mon.h_con[k]:
+            rec.linear(f"_{key}/shear_linear", "N", "ae", [mon.h_ae[k]], [1.0])
+        elif k not in fr:
+            rec.linear_terms(f"_{key}/shear_linear", "N", [("q", ix, [mon.kx[k], -mon.kx[k]]),
+                                                           ("v", ix, [mon.cx[k], -mon.cx[k]])])
+    if mon.friction:
+        rec.computed([f"_bearing/{sub.bearings[k].name}/slip" for k in mon.friction]
+                     + [f"_bearing/{sub.bearings[k].name}/limit" for k in mon.friction], ["m"] * len(fr) + ["N"] * len(fr),
+                     lambda q, v, a: mon.slip + mon.limit)
+
+    def derived(ch):
+        shear, unseated = [], []
+        for k, b in enumerate(sub.bearings):
+            key = f"bearing/{b.name}"
+            u = ch[f"{key}/ux_rel"]
+            stop = np.sign(u) * mon.k_stop[k] * np.maximum(np.abs(u) - mon.gap[k], 0.0)
+            if k in fr:
+                lim = ch[f"_{key}/limit"]
+                f = np.clip(mon.k_stick[fr[k]] * (u - ch[f"_{key}/slip"]), -lim, lim)
+            else:
+                f = ch[f"_{key}/shear_linear"]
+            shear.append(f + stop)
+            flag = np.maximum.accumulate(np.abs(u) > mon.seat[k]) if u.size else np.zeros(0, dtype=bool)
+            unseated.append(flag.astype(float))
+            mon.unseated[k] = bool(flag[-1]) if flag.size else False
+        return shear + unseated
+
+    rec.derived([f"bearing/{b.name}/shear_force" for b in sub.bearings]
+                + [f"bearing/{b.name}/unseated" for b in sub.bearings],
+                ["N"] * len(sub.bearings) + ["1"] * len(sub.bearings), derived)
+
+
 def _make_recorder(mbs, scenario, deck: BuiltDeck, sub: BuiltSubstructure, monitor, vehicles, contacts, n) -> Recorder:
-    rec = Recorder(n + 1)
+    rec = Recorder(n + 1, mbs.systemData.AEsize() + 1)
     ltg = mbs.systemData.GetNodeLTGODE2
 
     def gidx(node, c):
@@ -317,20 +362,7 @@ def _make_recorder(mbs, scenario, deck: BuiltDeck, sub: BuiltSubstructure, monit
         rec.linear(f"{key}/ux_rel", "m", "q", [gidx(b.deck_node, 0), gidx(b.support_node, 0)], [1.0, -1.0])
         rec.linear(f"{key}/uy_rel", "m", "q", [gidx(b.deck_node, 1), gidx(b.support_node, 1)], [1.0, -1.0])
     if sub.bearings:
-        mon = monitor
-
-        def bearing_channels(q, v, a):
-            ae = np.append(mbs.systemData.GetAECoordinates(), 0.0)
-            N = mon.normal_forces_from(q, v, ae)
-            V = mon.shear_forces_from(q, v, ae)
-            urel = q[mon.ix_d] - q[mon.ix_s]
-            mon.unseated |= np.abs(urel) > mon.seat
-            return np.concatenate([N, V, mon.unseated.astype(float)])
-
-        names = ([f"bearing/{b.name}/normal_force" for b in sub.bearings]
-                 + [f"bearing/{b.name}/shear_force" for b in sub.bearings]
-                 + [f"bearing/{b.name}/unseated" for b in sub.bearings])
-        rec.computed(names, ["N"] * len(sub.bearings) * 2 + ["1"] * len(sub.bearings), bearing_channels)
+        _bearing_channels(rec, sub, monitor)
     for p in sub.piers:
         key = f"pier/{p.name}/top"
         gx = gidx(p.ground.node, 0)
@@ -389,7 +421,7 @@ def _make_recorder(mbs, scenario, deck: BuiltDeck, sub: BuiltSubstructure, monit
         def contact_channels(q, v, a):
             fn = cs._fn_last  # computed by PostNewton on this converged state
             if fn is None:
-                fn, _ = cs.forces(q, v)
+                fn, _ = cs.forces(q, _ext(mbs.systemData.GetODE2Coordinates_t()))
             fn = np.where(cs.in_contact, fn, 0.0)
             return np.concatenate([fn, (~cs.in_contact).astype(float), cs.x])
 
@@ -412,7 +444,7 @@ def _run(model: CompiledModel) -> Results:
     cs = model._contacts
     state = {"step": 0, "nonfinite": None}
     sdata = mbs.systemData
-    drivers = _ground_drivers(sc, model._sub)
+    drivers = _ground_drivers(sc, model._sub, mbs, model._keepalive)
     if drivers:
         def drive_ground(mbs_, t):
             # Exudyn calls PreStep with the step's end time: prescribe the ground there
@@ -441,7 +473,8 @@ def _run(model: CompiledModel) -> Results:
             hooks.post_newton.append(active_set)
             hooks.post_step.append(lambda mbs_, t: cs.commit(t))
 
-    qb, vb, ab = np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1)  # state + an appended zero
+    need_v, need_a, need_ae = rec.needs("v"), rec.needs("a"), rec.needs("ae")
+    states = {}
 
     def record(mbs_, t):
         # Exudyn also calls PostStep once at t = 0 with the initial state: that is record 0
@@ -449,12 +482,15 @@ def _run(model: CompiledModel) -> Results:
         state["step"] += 1
         if k % every:
             return
-        qb = hooks.q_ext(mbs_)
-        if state["nonfinite"] is None and not np.isfinite(qb.sum()):
-            state["nonfinite"] = t
-        vb[:n] = sdata.GetODE2Coordinates_t()
-        ab[:n] = sdata.GetODE2Coordinates_tt()
-        rec.record(t, qb, vb, ab)
+        q = hooks.q_ext(mbs_)
+        states["q"] = q
+        if need_v:
+            states["v"] = sdata.GetODE2Coordinates_t()
+        if need_a:
+            states["a"] = sdata.GetODE2Coordinates_tt()
+        if need_ae:
+            states["ae"] = sdata.GetAECoordinates()
+        rec.record(t, states, q, None, None)
 
     energy = None
     if sc.outputs.energy:  # opt-in energy balance, after every committing hook
@@ -470,6 +506,9 @@ def _run(model: CompiledModel) -> Results:
     except Exception as e:  # Exudyn raises on Newton failure below the minimum step size
         ok, err = False, e
     wall = _time.perf_counter() - t0
+    bad = rec.first_nonfinite()
+    if bad is not None:
+        state["nonfinite"] = float(rec.time[bad])
     t_arr, ch, units = rec.channels()
     hinge_meta = _hinge_channels(model, t_arr, ch, units)
     meta = {"scenario": sc.name, "wall_time_s": wall, "dt": sc.dt, "n_coordinates": n,

@@ -13,8 +13,10 @@ penetrate the road, and asks the solver to repeat the step.
 
 The connector damper sees the deck's material velocity under the wheel; the
 convective part of the contact-point velocity, v (w' + r'), and the travel
-speed seen by the longitudinal damper are added as an explicit load pair
-evaluated with the slope at the start of the step.
+speed seen by the longitudinal damper are an explicit force evaluated with the
+slope at the start of the step.  It acts on both sides of the connector, so it
+is sent as a shift of the connector's spring offset (offset - f/k) instead of
+as a load pair: one parameter call per wheel and step.
 
 Sign convention: the connector force is f = k (p1 - p0 - offset) + d (v1 - v0)
 acting as -f on the vehicle (marker 1) and +f on the deck (marker 0); the
@@ -86,6 +88,7 @@ class ContactSet:
         self.kx = np.array([r["axle"].k_longitudinal for r in rows])
         self.cx = np.array([r["axle"].c_longitudinal for r in rows])
         self.mu_x = np.array([r["axle"].tyre_friction if r["axle"].tyre_friction is not None else np.inf for r in rows])
+        self._friction = bool(np.any(np.isfinite(self.mu_x)))
         self.slip = np.zeros(len(rows))  # longitudinal tyre slip [m] (enters the spring offset)
         # slip at the last converged step and its rate: a sliding tyre's slip is predicted for the
         # next step, so steady sliding needs no step repetition (only onset and re-sticking do)
@@ -118,8 +121,7 @@ class ContactSet:
             if r["x"].max() > self.L:
                 table[ROAD_EXIT] = self._add_connector(mbs, exit_ground.position_marker, r)
             self.conn.append(table)
-        self.vehicle_load = [int(mbs.AddLoad(eii.LoadForceVector(markerNumber=r["built"].contact_marker, loadVector=[0.0, 0.0, 0.0])))
-                             if self.has_explicit else -1 for r in rows]
+        self.vehicle_load = [-1] * len(rows)  # no load pair: see the module docstring
         self.location = np.full(n, -2, dtype=int)     # element index, ROAD, or -2 before the first update
         self.shift = np.zeros(n)  # travel distance minus material coordinate, changed at expansion joints
         self.gap_offset = np.zeros(n)
@@ -138,7 +140,9 @@ class ContactSet:
         self.slide_events = 0
         self.repeats = {"contact": 0, "tyre_slip": 0}
         self._fn_last = None  # contact forces of the last PostNewton (the converged state), for the recorder
-        self._load_set = {}  # deck-side load index -> last (fx, fy) sent; the vehicle-side load mirrors it
+        # spring offsets last sent per wheel (NaN: the wheel's connector changed, send again)
+        self._off_sent = np.full((n, 2), np.nan)
+        self._rates = False  # True while some tyre slides (slip predicted from its committed rate)
 
     def _add_connector(self, mbs, m0, r):
         ax = r["axle"]
@@ -148,10 +152,7 @@ class ContactSet:
             damping=[ax.c_longitudinal, ax.contact_damping, 0.0],
             offset=[0.0, r["built"].contact_height, 0.0], activeConnector=False,
             visualization=eii.VObjectConnectorCartesianSpringDamper(show=False)))
-        ld = -1
-        if self.has_explicit:
-            ld = int(mbs.AddLoad(eii.LoadForceVector(markerNumber=m0, loadVector=[0.0, 0.0, 0.0])))
-        return (int(m0), int(c), ld)
+        return (int(m0), int(c), -1)  # (marker, connector, load: none, the explicit force is in the offset)
 
     # ------------------------------------------------------------------ after Assemble
     def finalize(self, mbs, n_ode2: int) -> None:
@@ -173,6 +174,11 @@ class ContactSet:
         self.idx_x = np.full((self.n, 4), self.dummy, dtype=int)
         self.S = np.zeros((self.n, 4))
         self.dS = np.zeros((self.n, 4))
+        self._lo = self._hi = None  # road/deck classes of the last placement (fast path of _material)
+        self._zeros = np.zeros(self.n)
+        self._marker_of = np.full(self.n, -1, dtype=int)  # marker / connector of each wheel's location
+        self._conn_of = np.full(self.n, -1, dtype=int)
+        self._road = np.ones(self.n, dtype=bool)
 
     # ------------------------------------------------------------------ kinematics of travel
     def travel(self, t: float):
@@ -195,62 +201,92 @@ class ContactSet:
     def place(self, mbs, t_next: float, q_ext: np.ndarray) -> None:
         """Move every contact to its position at ``t_next`` (called in PreStep and before statics)."""
         s_travel, vx = self.travel(t_next)
-        h = max(t_next - self.t_c, 0.0)
-        self.slip = self.slip_c + (self.slip_rate + 0.5 * self.slip_acc * h) * h
+        if self._rates:
+            h = max(t_next - self.t_c, 0.0)
+            self.slip = self.slip_c + (self.slip_rate + 0.5 * self.slip_acc * h) * h
+        else:
+            self.slip = self.slip_c.copy()
         self._fn_last = None
         x = self._material(s_travel, q_ext)
         self.x, self.vx = x, vx
-        self.flips[:] = 0
-        on = (x >= 0.0) & (x <= self.L)
+        self.flips.fill(0)
         e, xi = self.deck.locate(x)
-        loc = np.where(on, e, np.where(x < 0.0, ROAD, ROAD_EXIT))
+        road = (x < 0.0) | (x > self.L)
+        loc = np.where(road, np.where(x < 0.0, ROAD, ROAD_EXIT), e)
         if self.roughness is not None:
             self.r = np.asarray(self.roughness.elevation(x), dtype=float)
             self.r_slope = np.asarray(self.roughness.slope(x), dtype=float)
         S, dS = self.deck.hermite(e, xi)
-        # Python scalars in the per-wheel loop: numpy scalar indexing costs ~10x more per access
-        loc_l, old_l = loc.tolist(), self.location.tolist()
-        xi_l, x_l = xi.tolist(), x.tolist()
-        g_l = (self.gap_offset + self.slip).tolist()
-        hr_l = (self.h + self.r).tolist()
-        rough = self.roughness is not None
-        set_obj, set_mk, set_ld = mbs.SetObjectParameter, mbs.SetMarkerParameter, mbs.SetLoadParameter
-        for c in range(self.n):
-            lc = loc_l[c]
-            if lc != old_l[c]:
-                table = self.conn[c]
-                if lc not in table:
-                    raise RuntimeError(f"{self.names[c]}: no connector prepared at location {lc} (x = {x_l[c]:.3f} m)")
-                if self.active_conn[c] is not None:
-                    set_obj(self.active_conn[c][1], "activeConnector", False)
-                    if self.active_conn[c][2] >= 0:
-                        set_ld(self.active_conn[c][2], "loadVector", [0.0, 0.0, 0.0])
-                        self._load_set[self.active_conn[c][2]] = (0.0, 0.0)
-                self.active_conn[c] = table[lc]
-                self.location[c] = lc
-                if self.in_contact[c]:
-                    set_obj(self.active_conn[c][1], "activeConnector", True)
-                if lc < 0:
-                    self.idx_y[c] = self.ground_y[lc]
-                    self.idx_x[c] = self.ground_x[lc]
-                else:
-                    b0, b1 = self.deck_base[lc], self.deck_base[lc + 1]
-                    self.idx_y[c] = (b0 + 1, b0 + 3, b1 + 1, b1 + 3)
-                    self.idx_x[c] = (b0 + 0, b0 + 2, b1 + 0, b1 + 2)
-            m0, conn, _ = self.active_conn[c]
-            g = g_l[c]
-            if lc < 0:
-                set_obj(conn, "offset", [x_l[c] + g, hr_l[c], 0.0])
-            else:
-                set_mk(m0, "localPosition", [xi_l[c], 0.0, 0.0])
-                if rough or g != 0.0 or self._had_gap[c]:
-                    set_obj(conn, "offset", [g, hr_l[c], 0.0])
-                self._had_gap[c] = g != 0.0
-        road = loc < 0
+        changed = np.flatnonzero(loc != self.location)
+        if changed.size:
+            self._switch(mbs, changed, loc, x)
+            self._gidx = np.concatenate([np.stack([self.idx_y, self.idx_x], axis=1).ravel(),
+                                         self.vy_idx, self.vx_idx, self.th_idx])
+        self._lo, self._hi = x < 0.0, x > self.L
         self.S = np.where(road[:, None], _ROAD_S, S)
         self.dS = np.where(road[:, None], 0.0, dS)
+        # deck wheels: the marker moves with the wheel (the one per-step call that cannot be avoided)
+        set_mk = mbs.SetMarkerParameter
+        deck_w = np.flatnonzero(~road)
+        for m0, xc in zip(self._marker_of[deck_w].tolist(), xi[deck_w].tolist()):
+            set_mk(m0, "localPosition", [xc, 0.0, 0.0])
+        self._road = road
         if self.has_explicit:
-            self._apply_explicit(mbs, q_ext)
+            self._update_extra(q_ext)
+        self._send_offsets(mbs)
+
+    def _switch(self, mbs, changed, loc, x) -> None:
+        """Switch the connectors of wheels that moved to another element or road."""
+        set_obj = mbs.SetObjectParameter
+        for c in changed.tolist():
+            lc = int(loc[c])
+            table = self.conn[c]
+            if lc not in table:
+                raise RuntimeError(f"{self.names[c]}: no connector prepared at location {lc} (x = {x[c]:.3f} m)")
+            if self.active_conn[c] is not None:
+                set_obj(self.active_conn[c][1], "activeConnector", False)
+            self.active_conn[c] = table[lc]
+            self._marker_of[c] = table[lc][0]
+            self._conn_of[c] = table[lc][1]
+            self.location[c] = lc
+            self._off_sent[c] = np.nan
+            if self.in_contact[c]:
+                set_obj(self.active_conn[c][1], "activeConnector", True)
+            if lc < 0:
+                self.idx_y[c] = self.ground_y[lc]
+                self.idx_x[c] = self.ground_x[lc]
+            else:
+                b0, b1 = self.deck_base[lc], self.deck_base[lc + 1]
+                self.idx_y[c] = (b0 + 1, b0 + 3, b1 + 1, b1 + 3)
+                self.idx_x[c] = (b0 + 0, b0 + 2, b1 + 0, b1 + 2)
+
+    def _offsets(self):
+        """Spring offsets (x, y) of every wheel's connector: anchor on the road, joint gap and tyre
+        slip, wheel height plus roughness, minus the explicit force over the stiffness."""
+        ox = np.where(self._road, self.x, 0.0) + self.gap_offset + self.slip
+        oy = self.h + self.r
+        if self.has_explicit:
+            ox = ox - self.extra[:, 0] / self.kx
+            oy = oy - self.extra[:, 1] / self.ky
+        return ox, oy
+
+    def _send_offsets(self, mbs, only=None) -> None:
+        """Send the offsets that changed since they were last sent (``only``: these wheels)."""
+        ox, oy = self._offsets()
+        sent = self._off_sent
+        diff = (ox != sent[:, 0]) | (oy != sent[:, 1])  # NaN (never sent) compares unequal
+        if only is not None:
+            mask = np.zeros(self.n, dtype=bool)
+            mask[only] = True
+            diff &= mask
+        idx = np.flatnonzero(diff)
+        if not idx.size:
+            return
+        set_obj = mbs.SetObjectParameter
+        for cn, a, b in zip(self._conn_of[idx].tolist(), ox[idx].tolist(), oy[idx].tolist()):
+            set_obj(cn, "offset", [a, b, 0.0])
+        sent[idx, 0] = ox[idx]
+        sent[idx, 1] = oy[idx]
 
     def _material(self, s_travel: np.ndarray, q_ext: np.ndarray) -> np.ndarray:
         """Material coordinate under each wheel on the road or deck it is on.
@@ -261,6 +297,13 @@ class ContactSet:
         coordinate is held within [0, L] until the wheel rolls off the far end.
         """
         x = s_travel - self.shift
+        lo, hi = x < 0.0, x > self.L
+        if (self._lo is not None and np.array_equal(lo, self._lo) and np.array_equal(hi, self._hi)
+                and not np.any(lo & (x >= -1e-9)) and not np.any(hi & (x <= self.L + 1e-9))):
+            # common case: every wheel stays on the road or deck it was on, away from the joints,
+            # so nothing enters, leaves or waits at a joint (the general branch would return x)
+            self.gap_offset = self._zeros
+            return x
         was = self.location
         fwd = self.direction > 0
         on_deck = was >= 0
@@ -286,56 +329,54 @@ class ContactSet:
         self.gap_offset = raw - x
         return x
 
-    def _apply_explicit(self, mbs, q_ext):
-        """Explicit load pair for the convective contact velocity and the longitudinal damper."""
+    def _update_extra(self, q_ext) -> None:
+        """Explicit force (x, y) for the convective contact velocity and the longitudinal damper."""
         w_slope = np.einsum("ij,ij->i", self.dS, q_ext[self.idx_y])
         fy = np.where(self.in_contact, -self.cy * self.vx * (w_slope + self.r_slope), 0.0)
         fx = np.where(self.in_contact, -self.cx * self.vx, 0.0)
         self.extra = np.stack([fx, fy], axis=1)
-        # only loads whose value changed are sent (constant speed on the road: none)
-        last = self._load_set
-        set_ld = mbs.SetLoadParameter
-        for c, fxc, fyc in zip(range(self.n), fx.tolist(), fy.tolist()):
-            ld = self.active_conn[c][2]
-            if last.get(ld) != (fxc, fyc):
-                set_ld(ld, "loadVector", [fxc, fyc, 0.0])
-                set_ld(self.vehicle_load[c], "loadVector", [-fxc, -fyc, 0.0])
-                last[ld] = (fxc, fyc)
 
     # ------------------------------------------------------------------ forces from the state
+    def _kinematics(self, q_ext: np.ndarray, v_ext: np.ndarray):
+        """Contact force (compression positive) [N], tyre compression [m] and longitudinal tyre force
+        (connector convention: the vehicle feels -f) [N] of every wheel, as if all were in contact.
+
+        One gather of every coordinate the contacts read, from displacements and velocities at once.
+        """
+        n = self.n
+        G = np.stack((q_ext, v_ext))[:, self._gidx]
+        # deck (or road) under the wheel: [q|v][wheel][y|x] = S . (4 coordinates)
+        D = np.einsum("ik,sijk->sij", self.S, G[:, :8 * n].reshape(2, n, 2, 4))
+        (qy, qx, qth), (vy, vx, vth) = G[:, 8 * n:].reshape(2, 3, n)
+        lv_s, lv_c = self.lever * np.sin(qth), self.lever * np.cos(qth)
+        compression = self.h + self.r - (self.vy_ref + qy + lv_s - D[0, :, 0])
+        fn = self.ky * compression - self.cy * (vy + lv_c * vth - D[1, :, 0]) - self.extra[:, 1]
+        # on the road S picks the ground coordinate and the anchor x is in the offset
+        xd = D[0, :, 1] + np.where(self._road, 0.0, self.x)
+        offset = np.where(self._road, self.x, 0.0) + self.gap_offset + self.slip
+        f = (self.kx * (self.vx_ref + qx + (lv_c - self.lever) - xd - offset)
+             + self.cx * (vx - lv_s * vth - D[1, :, 1]) + self.extra[:, 0])
+        return fn, compression, f
+
     def forces(self, q_ext: np.ndarray, v_ext: np.ndarray):
         """Contact force (compression positive) [N] and tyre compression [m] of every wheel,
         evaluated as if every wheel were in contact."""
-        yd = np.einsum("ij,ij->i", self.S, q_ext[self.idx_y])
-        vyd = np.einsum("ij,ij->i", self.S, v_ext[self.idx_y])
-        th = q_ext[self.th_idx]
-        yv = self.vy_ref + q_ext[self.vy_idx] + self.lever * np.sin(th)
-        vyv = v_ext[self.vy_idx] + self.lever * np.cos(th) * v_ext[self.th_idx]
-        compression = self.h + self.r - (yv - yd)
-        fn = self.ky * compression - self.cy * (vyv - vyd) - self.extra[:, 1]
-        return fn, compression
+        fn, comp, _ = self._kinematics(q_ext, v_ext)
+        return fn, comp
 
     def longitudinal_force(self, q_ext, v_ext) -> np.ndarray:
         """Longitudinal tyre force in the connector convention (the vehicle feels -f) [N]."""
-        th = q_ext[self.th_idx]
-        xv = self.vx_ref + q_ext[self.vx_idx] + self.lever * (np.cos(th) - 1.0)
-        vxv = v_ext[self.vx_idx] - self.lever * np.sin(th) * v_ext[self.th_idx]
-        road = self.location < 0
-        xd = np.where(road, q_ext[self.idx_x[:, 0]], self.x + np.einsum("ij,ij->i", self.S, q_ext[self.idx_x]))
-        vxd = np.einsum("ij,ij->i", self.S, v_ext[self.idx_x])
-        offset = np.where(road, self.x, 0.0) + self.gap_offset + self.slip
-        return self.kx * (xv - xd - offset) + self.cx * (vxv - vxd) + self.extra[:, 0]
+        return self._kinematics(q_ext, v_ext)[2]
 
-    def _tyre_sliding(self, mbs, q_ext, v_ext, fn) -> bool:
+    def _tyre_sliding(self, mbs, f, fn) -> bool:
         """Return mapping of the tyre friction limit mu N on the converged state; True if the slip changed.
 
         A tyre over the limit slides by the excess; a tyre whose predicted slip overshot (force
         below the limit by more than ``SLIP_TOL``) gets its slip reduced towards the limit, or sticks
         if that would reverse the step's slip.
         """
-        if not np.any(np.isfinite(self.mu_x)):
+        if not self._friction:
             return False
-        f = self.longitudinal_force(q_ext, v_ext)
         lim = self.mu_x * np.maximum(fn, 0.0)
         d = self.slip - self.slip_c
         s = np.sign(d)
@@ -349,11 +390,9 @@ class ContactSet:
         cand = self.slip + (f - s * lim) / self.kx
         reverses = np.sign(cand - self.slip_c) != s
         new[under] = np.where(reverses[under], self.slip_c[under], cand[under])
-        for c in np.flatnonzero(over | under):
-            self.slip[c] = new[c]
-            loc = self.location[c]
-            off = [float((self.x[c] if loc < 0 else 0.0) + self.gap_offset[c] + self.slip[c]), float(self.h[c] + self.r[c]), 0.0]
-            mbs.SetObjectParameter(self.active_conn[c][1], "offset", off)
+        moved = np.flatnonzero(over | under)
+        self.slip[moved] = new[moved]
+        self._send_offsets(mbs, only=moved)
         self.slide_events += int(over.sum())
         big = np.abs(np.abs(f) - lim) > lim * SLIP_REPEAT_TOL + 1e-9 * self.kx
         if not np.any((over | under) & big):
@@ -363,6 +402,9 @@ class ContactSet:
 
     def commit(self, t: float) -> None:
         """Commit the converged step's tyre slip and its rate (PostStep)."""
+        if not self._rates and np.array_equal(self.slip, self.slip_c):
+            self.t_c = float(t)  # nothing slides: rates stay zero
+            return
         h = t - self.t_c
         sliding = self.in_contact & (h > 0.0) & (self.slip != self.slip_c)
         rate = np.where(sliding, (self.slip - self.slip_c) / (h if h > 0 else 1.0), 0.0)
@@ -371,12 +413,13 @@ class ContactSet:
         self.slip_rate = rate
         self.slip_c = self.slip.copy()
         self.t_c = float(t)
+        self._rates = bool(np.any(rate != 0.0) or np.any(self.slip_acc != 0.0))
 
     def post_newton(self, mbs, q_ext, v_ext) -> float:
         """Active-set update (lift-off, landing, tyre sliding); DISCONTINUOUS_REPEAT if anything switched."""
-        fn, comp = self.forces(q_ext, v_ext)
+        fn, comp, f = self._kinematics(q_ext, v_ext)
         self._fn_last = fn
-        slid = self._tyre_sliding(mbs, q_ext, v_ext, fn)
+        slid = self._tyre_sliding(mbs, f, fn)
         if not self.unilateral:
             return DISCONTINUOUS_REPEAT if slid else 0.0
         # in contact iff the contact force would be compressive (a separating damper can make it
@@ -395,7 +438,8 @@ class ContactSet:
             mbs.SetObjectParameter(self.active_conn[c][1], "activeConnector", bool(land[c]))
         self.lift_events += int(lift.sum())
         self.switches += int(lift.sum() + land.sum())
-        if self.has_explicit:
-            self._apply_explicit(mbs, q_ext)
+        if self.has_explicit:  # the explicit force of a landing wheel enters its offset
+            self._update_extra(q_ext)
+            self._send_offsets(mbs)
         self.repeats["contact"] += 1
         return DISCONTINUOUS_REPEAT

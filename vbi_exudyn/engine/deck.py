@@ -41,13 +41,10 @@ class BuiltDeck:
         of the element's two nodes for the value and for the x-derivative.
         """
         le = self.element_length[e]
-        s = xi_m / le
-        pw = np.power.outer(s, _POW)  # (n, 4): 1, s, s^2, s^3
-        S = pw @ _HERMITE
-        S[:, 1::2] *= le[:, None]
-        dS = pw[:, :3] @ _HERMITE_D
-        dS[:, 0::2] /= le[:, None]
-        return S, dS
+        pw = np.power.outer(xi_m / le, _POW)  # (n, 4): 1, s, s^2, s^3
+        # values and x-derivatives at once; slope columns scale with le, derivatives with 1/le
+        SD = (pw @ _HERMITE_SD) * np.power.outer(le, _LE_POW)
+        return SD[:, :4], SD[:, 4:]
 
 
 _POW = np.arange(4.0)
@@ -55,6 +52,8 @@ _POW = np.arange(4.0)
 _HERMITE = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [-3.0, -2.0, 3.0, -1.0], [2.0, 1.0, -2.0, 1.0]])
 # their s-derivatives: dN_k/ds = sum_p s^p _HERMITE_D[p, k]; divided by le for d/dx (value columns)
 _HERMITE_D = np.array([[0.0, 1.0, 0.0, 0.0], [-6.0, -4.0, 6.0, -2.0], [6.0, 3.0, -6.0, 3.0]])
+_HERMITE_SD = np.hstack([_HERMITE, np.vstack([_HERMITE_D, np.zeros(4)])])
+_LE_POW = np.array([0.0, 1.0, 0.0, 1.0, -1.0, 0.0, -1.0, 0.0])
 
 
 def build_deck(mbs, deck: DeckSpec, *, gravity: float, self_weight: bool) -> BuiltDeck:

@@ -58,30 +58,19 @@ class _Group:
     idx: np.ndarray  # positions of the group's hinges in the HingeSet order
     _state: hb.State
     scalar: object = None  # scalar trial f(row, theta) when the group commits with Python floats
-    rows: list = None  # scalar path: committed (theta, moment, work) per hinge
-    samples: list = field(default_factory=list)  # committed states (numpy) or flat row tuples (scalar)
+    rows: list = None  # scalar path: the HingeSet's committed (theta, moment, work) rows (shared list)
+    samples: list = field(default_factory=list)  # numpy path: committed states per sample
 
     @property
     def state(self) -> hb.State:
         if self.scalar is not None:
-            th, m, w = (np.array(c, dtype=float) for c in zip(*self.rows))
+            th, m, w = (np.array(c, dtype=float) for c in zip(*[self.rows[i] for i in self.idx.tolist()]))
             return hb.State(self.law, hb._frozen({"theta": th, "moment": m, "work": w}))
         return self._state
 
     @state.setter
     def state(self, st: hb.State) -> None:
         self._state = st
-
-    def sample(self):
-        return tuple(v for r in self.rows for v in r) if self.scalar is not None else self._state
-
-    def commit_scalar(self, theta: list) -> None:
-        f, rows = self.scalar, self.rows
-        for j, th in enumerate(theta):
-            r = rows[j]
-            m = f(r, th)
-            # the same operations as hb.commit, so both paths give identical numbers
-            rows[j] = (th, m, r[2] + 0.5 * (r[1] + m) * (th - r[0]))
 
 
 @dataclass
@@ -99,6 +88,9 @@ class HingeSet:
     _groups: List[_Group] = field(default_factory=list, repr=False)
     _rows: List[tuple] = field(default_factory=list, repr=False)
     _t: List[float] = field(default_factory=list, repr=False)
+    _scalar: list = field(default_factory=list, repr=False)  # (position, scalar trial) of Python-float hinges
+    _scalar_samples: list = field(default_factory=list, repr=False)  # tuple of all rows per sample
+    _np_groups: list = field(default_factory=list, repr=False)  # groups committed with numpy
     _hist: np.ndarray = field(default=None, repr=False)  # (nsamples, 4, n), built on first access
     _hooks: object = field(default=None, repr=False)
     _objects: list = field(default_factory=list, repr=False)
@@ -127,11 +119,11 @@ class HingeSet:
             n = len(self.names)
             h = np.empty((ns, 4, n))
             for g in self._groups:
-                if not g.samples:
+                if g.scalar is None and not g.samples:
                     continue
                 if g.scalar is not None:
-                    # flat (theta, moment, work) per hinge and sample -> fields of shape (ns * ng,)
-                    a = np.asarray(g.samples, dtype=float).reshape(ns, len(g.idx), 3)
+                    # (theta, moment, work) of every hinge per sample -> fields of shape (ns * ng,)
+                    a = np.asarray(self._scalar_samples, dtype=float)[:, g.idx, :]
                     data = {f: a[:, :, k].reshape(-1) for k, f in enumerate(hb._COMMON_FIELDS)}
                 else:
                     # one State over all samples: the law's functions are elementwise
@@ -226,35 +218,40 @@ class HingeSet:
         if self._t and float(t) == self._t[-1]:
             # Exudyn also calls PostStep once at the initial time: keep one sample per time
             self._t.pop()
-            for g in self._groups:
+            if self._scalar:
+                self._scalar_samples.pop()
+            for g in self._np_groups:
                 g.samples.pop()
         self._t.append(float(t))
-        for g in self._groups:
-            g.samples.append(g.sample())
+        if self._scalar:
+            self._scalar_samples.append(tuple(self._rows))
+        for g in self._np_groups:
+            g.samples.append(g.state)
 
     def _refresh_uf_inputs(self):
-        sym = self._var_names
-        for g in self._groups:
-            if g.scalar is not None:
-                rows = g.rows
-            else:
-                rows = list(zip(*[g.state.data[f].tolist() for f in g.law.fields]))
+        for g in self._np_groups:
+            rows = list(zip(*[g.state.data[f].tolist() for f in g.law.fields]))
             for i, row in zip(g.idx.tolist(), rows):
                 self._rows[i] = row
-                vn = sym.get(i) if sym else None
-                if vn is not None:
-                    exu.symbolic.variables.Set(vn[0], row[0])
-                    exu.symbolic.variables.Set(vn[1], row[1])
+        sym_set = exu.symbolic.variables.Set
+        for i, (vth, vm) in self._var_names.items():
+            row = self._rows[i]
+            sym_set(vth, row[0])
+            sym_set(vm, row[1])
 
     def _post_step(self, mbs, t):
         if self._i0 is None:
             self._bind(mbs)
         th = self._read(mbs)
-        for g in self._groups:
-            if g.scalar is not None:
-                g.commit_scalar(th[g.idx].tolist())
-            else:
-                g.state = hb.commit(g.state, th[g.idx])
+        th_l = th.tolist()
+        rows = self._rows
+        for i, f in self._scalar:
+            # the operations of hb.commit on Python floats: identical numbers, no numpy overhead
+            r, x = rows[i], th_l[i]
+            m = f(r, x)
+            rows[i] = (x, m, r[2] + 0.5 * (r[1] + m) * (x - r[0]))
+        for g in self._np_groups:
+            g.state = hb.commit(g.state, th[g.idx])
         self._refresh_uf_inputs()
         self._record(t)
 
@@ -338,13 +335,16 @@ def add_hinges(mbs, hooks: StepHooks, specs: Sequence, marker_pairs: Sequence, n
     by_law: Dict[object, list] = {}
     for j, law in enumerate(specs):
         by_law.setdefault(law, []).append(j)
+    hs._rows.extend([None] * n)
     for law, idx in by_law.items():
         g = _Group(law=law, idx=np.asarray(idx, dtype=int), _state=hb.initial_state(law, len(idx)))
         if _stateless(law) and len(idx) <= SCALAR_COMMIT_MAX:
-            g.scalar = law.scalar_trial()
-            g.rows = [(0.0, 0.0, 0.0)] * len(idx)
+            g.scalar, g.rows = law.scalar_trial(), hs._rows
+            for i in idx:
+                hs._rows[i] = (0.0, 0.0, 0.0)  # virgin (theta, moment, work)
+                hs._scalar.append((i, g.scalar))
         hs._groups.append(g)
-    hs._rows.extend([None] * n)
+    hs._np_groups = [g for g in hs._groups if g.scalar is None]
 
     prefix = f"vbiHinge{next(_instance_counter)}"
     for j, (law, (m0, m1), kind) in enumerate(zip(specs, marker_pairs, kinds)):

@@ -21,6 +21,10 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable, List
 
+import numpy as _np
+
+_ZERO = _np.zeros(1)
+
 #: error value returned by PostNewton to force a step repetition; it must
 #: exceed ``timeIntegration.discontinuous.iterationTolerance`` (set to 1).
 DISCONTINUOUS_REPEAT = 1.0e3
@@ -39,10 +43,7 @@ class StepHooks:
     def q_ext(self, mbs):
         """ODE2 coordinates with an appended 0 (index -1 / n reads it), fetched once per callback."""
         if self._q is None:
-            import numpy as np
-
-            q = mbs.systemData.GetODE2Coordinates()
-            self._q = np.append(q, 0.0)
+            self._q = _np.concatenate((mbs.systemData.GetODE2Coordinates(), _ZERO))
         return self._q
 
     def install(self, mbs) -> None:

@@ -490,7 +490,7 @@ def _run(model: CompiledModel) -> Results:
             states["a"] = sdata.GetODE2Coordinates_tt()
         if need_ae:
             states["ae"] = sdata.GetAECoordinates()
-        rec.record(t, states, q, None, None)
+        rec.record_states(t, states, q, None, None)
 
     energy = None
     if sc.outputs.energy:  # opt-in energy balance, after every committing hook

@@ -105,9 +105,13 @@ class Recorder:
         """True if some channel reads ``source`` (the caller can skip fetching it otherwise)."""
         return source in self.tables
 
-    def record(self, t: float, states: dict, q_ext=None, v_ext=None, a_ext=None) -> None:
-        """Store one step.  ``states`` maps sources to the solver's (non-extended) vectors; the
-        extended ``*_ext`` vectors are only needed by computed channels."""
+    def record(self, t: float, q_ext, v_ext, a_ext) -> None:
+        """Store one step from the (extended) displacement, velocity and acceleration vectors."""
+        self.record_states(t, {"q": q_ext, "v": v_ext, "a": a_ext}, q_ext, v_ext, a_ext)
+
+    def record_states(self, t: float, states: dict, q_ext=None, v_ext=None, a_ext=None) -> None:
+        """Store one step.  ``states`` maps the sources the channels read (:meth:`needs`) to the
+        solver's vectors; the ``*_ext`` vectors are passed on to computed channels."""
         if self.count >= len(self.time):  # adaptive steps may add records
             self.data = np.concatenate([self.data, np.empty_like(self.data)])
             self.time = np.concatenate([self.time, np.empty_like(self.time)])

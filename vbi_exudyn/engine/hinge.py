@@ -5,10 +5,14 @@ coordinate markers (typically a ground coordinate and the rotation coordinate
 of a ``NodeRigidBody2D``).  Its spring-force user function returns the *trial*
 moment of the hinge law evaluated from the *committed* state; it never writes
 state, because Newton iterations and the numerical Jacobian call it with
-rotations that are later discarded.  One vectorised ``post_step`` hook per
+rotations that are later discarded.  One ``post_step`` hook per
 :func:`add_hinges` call reads all hinge rotations from the ODE2 coordinate
-vector, commits every law group with the numpy reference
-(:func:`vbi_exudyn.hysteresis.commit`) and records the time histories.
+vector, commits every law group and records the time histories.  Groups of laws
+with internal state (Takeda, Bouc-Wen) or with many hinges commit with the
+vectorised numpy reference (:func:`vbi_exudyn.hysteresis.commit`); a few
+stateless hinges (Elastic, Bilinear: the usual pier bases) commit with the same
+operations on Python floats, because for 1-8 hinges numpy's per-call overhead
+(measured 12 us per commit) was most of the hinge's Python time.
 
 Two user-function flavours exist:
 

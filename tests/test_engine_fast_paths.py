@@ -98,3 +98,43 @@ def test_bearing_forces_after_the_run_match_the_monitor():
         assert res[f"bearing/{b.name}/normal_force"][-1] == pytest.approx(N[k], rel=1e-9, abs=1e-3)
         assert res[f"bearing/{b.name}/shear_force"][-1] == pytest.approx(V[k], rel=1e-9, abs=1e-3)
     assert not any(k.startswith("_") or "/_" in k for k in res.names())
+
+
+def test_hinge_histories_with_interleaved_and_mixed_laws():
+    """Hinges of different laws in any order keep their own histories (scalar and numpy groups)."""
+    from vbi_exudyn.engine._exu import eii, new_system
+    from vbi_exudyn.engine.hinge import add_hinges
+    from vbi_exudyn.engine.hooks import StepHooks
+    from vbi_exudyn.hysteresis.takeda import Takeda
+
+    a, b = Bilinear(k0=1.0e9, My=2.0e6, b=0.05), Bilinear(k0=3.0e9, My=1.0e6, b=0.0)
+    laws = [a, b, a, Takeda(k0=2.0e9, My=3.0e6, b=0.02, alpha=0.4)]
+    _, mbs = new_system()
+    g = mbs.AddNode(eii.NodePointGround())
+    mg = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=g, coordinate=0))
+    pairs = []
+    for _ in laws:
+        nd = mbs.AddNode(eii.NodeGenericODE2(referenceCoordinates=[0.0], initialCoordinates=[0.0],
+                                             initialCoordinates_t=[0.0], numberOfODE2Coordinates=1))
+        mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=[nd], massMatrix=np.eye(1), stiffnessMatrix=np.zeros((1, 1))))
+        pairs.append((mg, mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=nd, coordinate=0))))
+    hooks = StepHooks()
+    names = ["h0", "h1", "h2", "h3"]
+    hs = add_hinges(mbs, hooks, laws, pairs, names)
+    mbs.Assemble()
+    rng = np.random.default_rng(11)
+    theta = np.cumsum(rng.normal(scale=2e-3, size=(400, len(laws))), axis=0)
+    ref = [hb.initial_state(l, 1) for l in laws]
+    ref_m = np.zeros(theta.shape)
+    for k, th in enumerate(theta):
+        mbs.systemData.SetODE2Coordinates(th.tolist())
+        hooks._q = hooks._qp = None
+        hs._post_step(mbs, 1e-3 * (k + 1))
+        for j, l in enumerate(laws):
+            ref[j] = hb.commit(ref[j], th[j:j + 1])
+            ref_m[k, j] = ref[j]["moment"][0]
+    for j, nm in enumerate(names):
+        assert np.array_equal(hs.rotation(nm)[1:], theta[:, j])
+        assert np.array_equal(hs.moment(nm)[1:], ref_m[:, j])
+        assert hs.state(nm)["moment"] == ref_m[-1, j]
+    assert hs.ductility("h1") > 1.0  # the history yields

@@ -95,6 +95,11 @@ class HingeSet:
     _scalar: list = field(default_factory=list, repr=False)  # (position, scalar trial) of Python-float hinges
     _scalar_samples: list = field(default_factory=list, repr=False)  # tuple of all rows per sample
     _np_groups: list = field(default_factory=list, repr=False)  # groups committed with numpy
+    _need_ext: bool = field(default=True, repr=False)
+    _all_scalar: bool = field(default=False, repr=False)
+    _scalar_col: dict = field(default_factory=dict, repr=False)
+    _sym_list: list = field(default_factory=list, repr=False)  # (hinge, θ_c name, M_c name) of symbolic UFs
+    _sym_set: object = field(default=None, repr=False)
     _hist: np.ndarray = field(default=None, repr=False)  # (nsamples, 4, n), built on first access
     _hooks: object = field(default=None, repr=False)
     _objects: list = field(default_factory=list, repr=False)
@@ -127,7 +132,8 @@ class HingeSet:
                     continue
                 if g.scalar is not None:
                     # (theta, moment, work) of every hinge per sample -> fields of shape (ns * ng,)
-                    a = np.asarray(self._scalar_samples, dtype=float)[:, g.idx, :]
+                    cols = [self._scalar_col[i] for i in g.idx.tolist()]
+                    a = np.asarray(self._scalar_samples, dtype=float)[:, cols, :]
                     data = {f: a[:, :, k].reshape(-1) for k, f in enumerate(hb._COMMON_FIELDS)}
                 else:
                     # one State over all samples: the law's functions are elementwise
@@ -203,6 +209,8 @@ class HingeSet:
                 ltg = list(mbs.systemData.GetNodeLTGODE2(mk["nodeNumber"]))
                 arr[j] = ltg[mk["coordinate"]] if ltg else -1  # ground nodes have no coordinates
         self._i0, self._i1 = i0, i1
+        n_ode2 = mbs.systemData.ODE2Size()
+        self._need_ext = bool(np.any(i0 < 0) or np.any(i1 < 0) or np.any(i0 >= n_ode2) or np.any(i1 >= n_ode2))
         # constant part (reference coordinates) measured once from the connector itself
         th = self._read(mbs, with_offset=False)
         out = np.array([mbs.GetObjectOutput(o, exu.OutputVariableType.Displacement) for o in self._objects],
@@ -211,7 +219,8 @@ class HingeSet:
 
     def _read(self, mbs, with_offset=True) -> np.ndarray:
         if self._hooks is not None and with_offset:
-            q = self._hooks.q_ext(mbs)  # shared by all PostStep consumers
+            # shared by all PostStep consumers; the extended vector only for fixed-ground hinges
+            q = self._hooks.q_ext(mbs) if self._need_ext else self._hooks.q(mbs)
         else:
             q = np.append(mbs.systemData.GetODE2Coordinates(), 0.0)  # index -1 reads the appended 0
         th = q[self._i1] - q[self._i0]
@@ -228,7 +237,8 @@ class HingeSet:
                 g.samples.pop()
         self._t.append(float(t))
         if self._scalar:
-            self._scalar_samples.append(tuple(self._rows))
+            rows = self._rows
+            self._scalar_samples.append(tuple(rows) if self._all_scalar else tuple(rows[i] for i in self._scalar_col))
         for g in self._np_groups:
             g.samples.append(g.state)
 
@@ -237,11 +247,12 @@ class HingeSet:
             rows = list(zip(*[g.state.data[f].tolist() for f in g.law.fields]))
             for i, row in zip(g.idx.tolist(), rows):
                 self._rows[i] = row
-        sym_set = exu.symbolic.variables.Set
-        for i, (vth, vm) in self._var_names.items():
-            row = self._rows[i]
-            sym_set(vth, row[0])
-            sym_set(vm, row[1])
+        if self._var_names:
+            sym_set, rows = self._sym_set, self._rows
+            for i, vth, vm in self._sym_list:
+                row = rows[i]
+                sym_set(vth, row[0])
+                sym_set(vm, row[1])
 
     def _post_step(self, mbs, t):
         if self._i0 is None:
@@ -298,10 +309,12 @@ def add_hinges(mbs, hooks: StepHooks, specs: Sequence, marker_pairs: Sequence, n
     user_function : {"python", "symbolic", "auto"}
         Spring-force UF flavour; ``"auto"`` uses the symbolic UF where the law
         provides one (Elastic, Bilinear) and Python otherwise.  Both give the
-        same moments to rounding; with 1–50 hinges the measured cost per step
-        was the same within run-to-run noise (the per-step commit and the other
-        Python callbacks dominate), so the default avoids the process-global
-        ``esym.variables`` that the symbolic flavour needs.
+        same moments to rounding.  The 2D substructure uses ``"auto"``: with the
+        per-step Python trimmed, the Python UF calls inside Newton were 4 % of
+        the bridge-alone wall time and the symbolic UF is ~6 % faster overall
+        (measured, reference viaduct, 2 hinges).  Symbolic UFs read the committed
+        state from the process-global ``esym.variables`` under names unique to
+        each HingeSet, so several systems in one process do not interfere.
     t0 : float
         Time of the virgin sample in the recorded histories [s].
 
@@ -349,6 +362,10 @@ def add_hinges(mbs, hooks: StepHooks, specs: Sequence, marker_pairs: Sequence, n
                 hs._scalar.append((i, g.scalar))
         hs._groups.append(g)
     hs._np_groups = [g for g in hs._groups if g.scalar is None]
+    hs._all_scalar = not hs._np_groups
+    # hinge -> column of the scalar samples (all scalar: the samples are the rows in hinge order)
+    hs._scalar_col = ({i: i for i in range(n)} if hs._all_scalar
+                      else {i: k for k, (i, _) in enumerate(hs._scalar)})
 
     prefix = f"vbiHinge{next(_instance_counter)}"
     for j, (law, (m0, m1), kind) in enumerate(zip(specs, marker_pairs, kinds)):
@@ -370,6 +387,8 @@ def add_hinges(mbs, hooks: StepHooks, specs: Sequence, marker_pairs: Sequence, n
         mbs.SetObjectParameter(o, "springForceUserFunction", uf)
         hs._objects.append(o)
 
+    hs._sym_list = [(i, vth, vm) for i, (vth, vm) in hs._var_names.items()]
+    hs._sym_set = exu.symbolic.variables.Set
     hs._refresh_uf_inputs()
     hs._record(t0)
     hooks.post_step.append(hs._post_step)

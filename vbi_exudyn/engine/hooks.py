@@ -39,11 +39,18 @@ class StepHooks:
     seconds: float = 0.0
     calls: int = 0
     _q: object = None
+    _qp: object = None
+
+    def q(self, mbs):
+        """ODE2 coordinates, fetched once per callback (treat as read-only; copy to keep)."""
+        if self._qp is None:
+            self._qp = mbs.systemData.GetODE2Coordinates()
+        return self._qp
 
     def q_ext(self, mbs):
         """ODE2 coordinates with an appended 0 (index -1 / n reads it), fetched once per callback."""
         if self._q is None:
-            self._q = _np.concatenate((mbs.systemData.GetODE2Coordinates(), _ZERO))
+            self._q = _np.concatenate((self.q(mbs), _ZERO))
         return self._q
 
     def install(self, mbs) -> None:
@@ -53,7 +60,7 @@ class StepHooks:
         if pre:
             def _pre(mbs_, t):
                 t0 = clock()
-                self._q = None
+                self._q = self._qp = None
                 for f in pre:
                     f(mbs_, t)
                 self.seconds += clock() - t0
@@ -63,7 +70,7 @@ class StepHooks:
         if newton:
             def _newton(mbs_, t):
                 t0 = clock()
-                self._q = None
+                self._q = self._qp = None
                 err = 0.0
                 for f in newton:
                     e = f(mbs_, t)
@@ -76,10 +83,10 @@ class StepHooks:
         if post:
             def _post(mbs_, t):
                 t0 = clock()
-                self._q = None
+                self._q = self._qp = None
                 for f in post:
                     f(mbs_, t)
-                self._q = None
+                self._q = self._qp = None
                 self.seconds += clock() - t0
                 self.calls += 1
                 return True

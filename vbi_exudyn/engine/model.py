@@ -474,6 +474,7 @@ def _run(model: CompiledModel) -> Results:
             hooks.post_step.append(lambda mbs_, t: cs.commit(t))
 
     need_v, need_a, need_ae = rec.needs("v"), rec.needs("a"), rec.needs("ae")
+    has_computed = bool(rec._funcs)
     states = {}
 
     def record(mbs_, t):
@@ -482,15 +483,14 @@ def _run(model: CompiledModel) -> Results:
         state["step"] += 1
         if k % every:
             return
-        q = hooks.q_ext(mbs_)
-        states["q"] = q
+        states["q"] = hooks.q(mbs_)  # the gather never reads the appended zero
         if need_v:
             states["v"] = sdata.GetODE2Coordinates_t()
         if need_a:
             states["a"] = sdata.GetODE2Coordinates_tt()
         if need_ae:
             states["ae"] = sdata.GetAECoordinates()
-        rec.record_states(t, states, q, None, None)
+        rec.record_states(t, states, hooks.q_ext(mbs_) if has_computed else None, None, None)
 
     energy = None
     if sc.outputs.energy:  # opt-in energy balance, after every committing hook

@@ -101,7 +101,7 @@ def build_substructure(mbs, deck: DeckSpec, built_deck: BuiltDeck, hooks: StepHo
         sub.bearings.append(_build_bearing(mbs, s, name, built_deck.nodes[built_deck.support_nodes[i]],
                                            support_node, support_ground))
     if hinge_specs:
-        sub.hinges = add_hinges(mbs, hooks, hinge_specs, hinge_pairs, hinge_names)
+        sub.hinges = add_hinges(mbs, hooks, hinge_specs, hinge_pairs, hinge_names, user_function="auto")
         sub.hinge_names = hinge_names
     return sub
 

@@ -28,6 +28,7 @@ from typing import List
 
 import numpy as np
 
+from . import contact_kernels as ck
 from ._exu import eii
 from .deck import BuiltDeck, BuiltGround
 from .hooks import DISCONTINUOUS_REPEAT
@@ -39,7 +40,6 @@ TENSION_TOL = 1.0e-9
 PENETRATION_TOL = 1.0e-9
 ROAD = -1       # location code: the wheel is on the approach road (x < 0)
 ROAD_EXIT = -3  # location code: the wheel is on the exit road (x > L)
-_ROAD_S = np.array([1.0, 0.0, 0.0, 0.0])
 #: [m] extra deck length around a wheel's travel that gets connectors (expansion-joint shifts)
 JOINT_MARGIN = 2.0
 #: relative band around mu N within which the tyre force is taken as on the limit
@@ -143,6 +143,7 @@ class ContactSet:
         # spring offsets last sent per wheel (NaN: the wheel's connector changed, send again)
         self._off_sent = np.full((n, 2), np.nan)
         self._rates = False  # True while some tyre slides (slip predicted from its committed rate)
+        self._slip_moved = False  # True once the return mapping changed a slip in this step
 
     def _add_connector(self, mbs, m0, r):
         ax = r["axle"]
@@ -157,6 +158,7 @@ class ContactSet:
     # ------------------------------------------------------------------ after Assemble
     def finalize(self, mbs, n_ode2: int) -> None:
         """Global coordinate indices (call after ``mbs.Assemble()``)."""
+        ck.warm_up()
         self.dummy = n_ode2  # index of an appended zero in the extended state vector
         ltg = mbs.systemData.GetNodeLTGODE2
         self.deck_base = np.array([ltg(nd)[0] for nd in self.deck.nodes], dtype=int)
@@ -174,6 +176,13 @@ class ContactSet:
         self.idx_x = np.full((self.n, 4), self.dummy, dtype=int)
         self.S = np.zeros((self.n, 4))
         self.dS = np.zeros((self.n, 4))
+        # packed per-wheel indices and parameters of the compiled kernels (see contact_kernels)
+        self._gidx = np.full((self.n, 11), self.dummy, dtype=np.int64)
+        self._gidx[:, 8], self._gidx[:, 9], self._gidx[:, 10] = self.vy_idx, self.vx_idx, self.th_idx
+        self._par = np.zeros((self.n, 10))
+        for k, col in ((ck.LEVER, self.lever), (ck.H, self.h), (ck.Y_REF, self.vy_ref), (ck.X_REF, self.vx_ref),
+                       (ck.KY, self.ky), (ck.CY, self.cy), (ck.KX, self.kx), (ck.CX, self.cx), (ck.MU, self.mu_x)):
+            self._par[:, k] = col
         self._lo = self._hi = None  # road/deck classes of the last placement (fast path of _material)
         self._zeros = np.zeros(self.n)
         self._marker_of = np.full(self.n, -1, dtype=int)  # marker / connector of each wheel's location
@@ -210,24 +219,18 @@ class ContactSet:
         x = self._material(s_travel, q_ext)
         self.x, self.vx = x, vx
         self.flips.fill(0)
-        e, xi = self.deck.locate(x)
-        road = (x < 0.0) | (x > self.L)
-        loc = np.where(road, np.where(x < 0.0, ROAD, ROAD_EXIT), e)
+        loc, xi, S, dS, road, changed = ck.locate_shape(x, self.deck.x_nodes, self.deck.element_length, self.L,
+                                                       self.location)
         if self.roughness is not None:
             self.r = np.asarray(self.roughness.elevation(x), dtype=float)
             self.r_slope = np.asarray(self.roughness.slope(x), dtype=float)
-        S, dS = self.deck.hermite(e, xi)
-        changed = np.flatnonzero(loc != self.location)
-        if changed.size:
-            self._switch(mbs, changed, loc, x)
-            self._gidx = np.concatenate([np.stack([self.idx_y, self.idx_x], axis=1).ravel(),
-                                         self.vy_idx, self.vx_idx, self.th_idx])
+        if changed.any():
+            self._switch(mbs, np.flatnonzero(changed), loc, x)
         self._lo, self._hi = x < 0.0, x > self.L
-        self.S = np.where(road[:, None], _ROAD_S, S)
-        self.dS = np.where(road[:, None], 0.0, dS)
+        self.S, self.dS = S, dS
         # deck wheels: the marker moves with the wheel (the one per-step call that cannot be avoided)
         set_mk = mbs.SetMarkerParameter
-        deck_w = np.flatnonzero(~road)
+        deck_w = ~road
         for m0, xc in zip(self._marker_of[deck_w].tolist(), xi[deck_w].tolist()):
             set_mk(m0, "localPosition", [xc, 0.0, 0.0])
         self._road = road
@@ -259,34 +262,22 @@ class ContactSet:
                 b0, b1 = self.deck_base[lc], self.deck_base[lc + 1]
                 self.idx_y[c] = (b0 + 1, b0 + 3, b1 + 1, b1 + 3)
                 self.idx_x[c] = (b0 + 0, b0 + 2, b1 + 0, b1 + 2)
-
-    def _offsets(self):
-        """Spring offsets (x, y) of every wheel's connector: anchor on the road, joint gap and tyre
-        slip, wheel height plus roughness, minus the explicit force over the stiffness."""
-        ox = np.where(self._road, self.x, 0.0) + self.gap_offset + self.slip
-        oy = self.h + self.r
-        if self.has_explicit:
-            ox = ox - self.extra[:, 0] / self.kx
-            oy = oy - self.extra[:, 1] / self.ky
-        return ox, oy
+            self._gidx[c, :4], self._gidx[c, 4:8] = self.idx_y[c], self.idx_x[c]
 
     def _send_offsets(self, mbs, only=None) -> None:
-        """Send the offsets that changed since they were last sent (``only``: these wheels)."""
-        ox, oy = self._offsets()
-        sent = self._off_sent
-        diff = (ox != sent[:, 0]) | (oy != sent[:, 1])  # NaN (never sent) compares unequal
+        """Send the spring offsets (x, y) that changed since last sent (``only``: these wheels):
+        anchor on the road, joint gap and tyre slip, wheel height plus roughness, minus the
+        explicit force over the stiffness."""
+        ox, oy, diff = ck.spring_offsets(self.x, self._road, self.gap_offset, self.slip, self.r, self.extra,
+                                         self._par, self._off_sent)
         if only is not None:
             mask = np.zeros(self.n, dtype=bool)
             mask[only] = True
             diff &= mask
-        idx = np.flatnonzero(diff)
-        if not idx.size:
-            return
+        conn, a, b = ck.send_list(self._conn_of, ox, oy, diff, self._off_sent)
         set_obj = mbs.SetObjectParameter
-        for cn, a, b in zip(self._conn_of[idx].tolist(), ox[idx].tolist(), oy[idx].tolist()):
-            set_obj(cn, "offset", [a, b, 0.0])
-        sent[idx, 0] = ox[idx]
-        sent[idx, 1] = oy[idx]
+        for cn, ax, by in zip(conn.tolist(), a.tolist(), b.tolist()):
+            set_obj(cn, "offset", [ax, by, 0.0])
 
     def _material(self, s_travel: np.ndarray, q_ext: np.ndarray) -> np.ndarray:
         """Material coordinate under each wheel on the road or deck it is on.
@@ -296,14 +287,14 @@ class ContactSet:
         two sides (``shift``), instead of the tyre spring jumping by it. While on the deck the
         coordinate is held within [0, L] until the wheel rolls off the far end.
         """
+        if self._lo is not None:
+            x, same = ck.material_fast(s_travel, self.shift, self.L, self._lo, self._hi)
+            if same:
+                # common case: every wheel stays on the road or deck it was on, away from the joints,
+                # so nothing enters, leaves or waits at a joint (the general branch would return x)
+                self.gap_offset = self._zeros
+                return x
         x = s_travel - self.shift
-        lo, hi = x < 0.0, x > self.L
-        if (self._lo is not None and np.array_equal(lo, self._lo) and np.array_equal(hi, self._hi)
-                and not np.any(lo & (x >= -1e-9)) and not np.any(hi & (x <= self.L + 1e-9))):
-            # common case: every wheel stays on the road or deck it was on, away from the joints,
-            # so nothing enters, leaves or waits at a joint (the general branch would return x)
-            self.gap_offset = self._zeros
-            return x
         was = self.location
         fwd = self.direction > 0
         on_deck = was >= 0
@@ -331,32 +322,16 @@ class ContactSet:
 
     def _update_extra(self, q_ext) -> None:
         """Explicit force (x, y) for the convective contact velocity and the longitudinal damper."""
-        w_slope = np.einsum("ij,ij->i", self.dS, q_ext[self.idx_y])
-        fy = np.where(self.in_contact, -self.cy * self.vx * (w_slope + self.r_slope), 0.0)
-        fx = np.where(self.in_contact, -self.cx * self.vx, 0.0)
-        self.extra = np.stack([fx, fy], axis=1)
+        extra = np.empty((self.n, 2))
+        ck.explicit_force(q_ext, self.dS, self._gidx, self._par, self.vx, self.r_slope, self.in_contact, extra)
+        self.extra = extra
 
     # ------------------------------------------------------------------ forces from the state
     def _kinematics(self, q_ext: np.ndarray, v_ext: np.ndarray):
         """Contact force (compression positive) [N], tyre compression [m] and longitudinal tyre force
-        (connector convention: the vehicle feels -f) [N] of every wheel, as if all were in contact.
-
-        One gather of every coordinate the contacts read, from displacements and velocities at once.
-        """
-        n = self.n
-        G = np.stack((q_ext, v_ext))[:, self._gidx]
-        # deck (or road) under the wheel: [q|v][wheel][y|x] = S . (4 coordinates)
-        D = np.einsum("ik,sijk->sij", self.S, G[:, :8 * n].reshape(2, n, 2, 4))
-        (qy, qx, qth), (vy, vx, vth) = G[:, 8 * n:].reshape(2, 3, n)
-        lv_s, lv_c = self.lever * np.sin(qth), self.lever * np.cos(qth)
-        compression = self.h + self.r - (self.vy_ref + qy + lv_s - D[0, :, 0])
-        fn = self.ky * compression - self.cy * (vy + lv_c * vth - D[1, :, 0]) - self.extra[:, 1]
-        # on the road S picks the ground coordinate and the anchor x is in the offset
-        xd = D[0, :, 1] + np.where(self._road, 0.0, self.x)
-        offset = np.where(self._road, self.x, 0.0) + self.gap_offset + self.slip
-        f = (self.kx * (self.vx_ref + qx + (lv_c - self.lever) - xd - offset)
-             + self.cx * (vx - lv_s * vth - D[1, :, 1]) + self.extra[:, 0])
-        return fn, compression, f
+        (connector convention: the vehicle feels -f) [N] of every wheel, as if all were in contact."""
+        return ck.kinematics(q_ext, v_ext, self.S, self._gidx, self._par, self.r, self.extra, self._road, self.x,
+                             self.gap_offset, self.slip)
 
     def forces(self, q_ext: np.ndarray, v_ext: np.ndarray):
         """Contact force (compression positive) [N] and tyre compression [m] of every wheel,
@@ -369,42 +344,29 @@ class ContactSet:
         return self._kinematics(q_ext, v_ext)[2]
 
     def _tyre_sliding(self, mbs, f, fn) -> bool:
-        """Return mapping of the tyre friction limit mu N on the converged state; True if the slip changed.
-
-        A tyre over the limit slides by the excess; a tyre whose predicted slip overshot (force
-        below the limit by more than ``SLIP_TOL``) gets its slip reduced towards the limit, or sticks
-        if that would reverse the step's slip.
-        """
+        """Return mapping of the tyre friction limit mu N on the converged state; True if the step
+        must be repeated (:func:`~vbi_exudyn.engine.contact_kernels.tyre_return_mapping`)."""
         if not self._friction:
             return False
-        lim = self.mu_x * np.maximum(fn, 0.0)
-        d = self.slip - self.slip_c
-        s = np.sign(d)
-        tol = lim * SLIP_TOL + 1e-9 * self.kx
-        over = self.in_contact & (np.abs(f) > lim + tol)
-        under = self.in_contact & ~over & (s != 0.0) & (s * f < lim - tol)
-        if not (over.any() or under.any()):
+        new, moved, n_over, repeat = ck.tyre_return_mapping(f, fn, self._par, self.slip, self.slip_c, self.in_contact,
+                                                            SLIP_TOL, SLIP_REPEAT_TOL)
+        if not moved.any():
             return False
-        new = self.slip.copy()
-        new[over] += (np.abs(f[over]) - lim[over]) / self.kx[over] * np.sign(f[over])
-        cand = self.slip + (f - s * lim) / self.kx
-        reverses = np.sign(cand - self.slip_c) != s
-        new[under] = np.where(reverses[under], self.slip_c[under], cand[under])
-        moved = np.flatnonzero(over | under)
         self.slip[moved] = new[moved]
-        self._send_offsets(mbs, only=moved)
-        self.slide_events += int(over.sum())
-        big = np.abs(np.abs(f) - lim) > lim * SLIP_REPEAT_TOL + 1e-9 * self.kx
-        if not np.any((over | under) & big):
+        self._slip_moved = True
+        self._send_offsets(mbs, only=np.flatnonzero(moved))
+        self.slide_events += int(n_over)
+        if not repeat:
             return False
         self.repeats["tyre_slip"] += 1
         return True
 
     def commit(self, t: float) -> None:
         """Commit the converged step's tyre slip and its rate (PostStep)."""
-        if not self._rates and np.array_equal(self.slip, self.slip_c):
+        if not self._rates and not self._slip_moved:
             self.t_c = float(t)  # nothing slides: rates stay zero
             return
+        self._slip_moved = False
         h = t - self.t_c
         sliding = self.in_contact & (h > 0.0) & (self.slip != self.slip_c)
         rate = np.where(sliding, (self.slip - self.slip_c) / (h if h > 0 else 1.0), 0.0)
@@ -423,13 +385,9 @@ class ContactSet:
         if not self.unilateral:
             return DISCONTINUOUS_REPEAT if slid else 0.0
         # in contact iff the contact force would be compressive (a separating damper can make it
-        # tensile while the spring is still compressed: landing on compression alone would chatter)
-        lift = self.in_contact & (fn < -TENSION_TOL * self.ky)
-        land = (~self.in_contact) & (comp > PENETRATION_TOL) & (fn > 0.0)
+        # tensile while the spring is still compressed: landing on compression alone would chatter);
         # a wheel switched twice within one step stays airborne for this step
-        frozen = self.flips >= 2
-        lift &= ~frozen
-        land &= ~frozen
+        lift, land = ck.active_set(fn, comp, self.in_contact, self.flips, self.ky, TENSION_TOL, PENETRATION_TOL)
         if not (lift.any() or land.any()):
             return DISCONTINUOUS_REPEAT if slid else 0.0
         for c in np.flatnonzero(lift | land):

@@ -18,6 +18,11 @@ slope at the start of the step.  It acts on both sides of the connector, so it
 is sent as a shift of the connector's spring offset (offset - f/k) instead of
 as a load pair: one parameter call per wheel and step.
 
+The per-wheel arithmetic of placement, offsets, contact kinematics, tyre return mapping and
+active set is compiled (:mod:`vbi_exudyn.engine.contact_kernels`); this module keeps the Exudyn
+calls and the bookkeeping.  Per step and wheel on the deck two Exudyn calls remain (marker
+position, spring offset): they are most of the contact's Python time.
+
 Sign convention: the connector force is f = k (p1 - p0 - offset) + d (v1 - v0)
 acting as -f on the vehicle (marker 1) and +f on the deck (marker 0); the
 reported contact force is compression positive, F_n = -f_y.

@@ -97,6 +97,7 @@ class HingeSet:
     _np_groups: list = field(default_factory=list, repr=False)  # groups committed with numpy
     _need_ext: bool = field(default=True, repr=False)
     _all_scalar: bool = field(default=False, repr=False)
+    _pairs: list = field(default_factory=list, repr=False)  # (index 1, index 0, offset) per hinge
     _scalar_col: dict = field(default_factory=dict, repr=False)
     _sym_list: list = field(default_factory=list, repr=False)  # (hinge, θ_c name, M_c name) of symbolic UFs
     _sym_set: object = field(default=None, repr=False)
@@ -216,6 +217,7 @@ class HingeSet:
         out = np.array([mbs.GetObjectOutput(o, exu.OutputVariableType.Displacement) for o in self._objects],
                        dtype=float).reshape(n)
         self._offset = out - th
+        self._pairs = list(zip(i1.tolist(), i0.tolist(), self._offset.tolist()))
 
     def _read(self, mbs, with_offset=True) -> np.ndarray:
         if self._hooks is not None and with_offset:
@@ -257,8 +259,16 @@ class HingeSet:
     def _post_step(self, mbs, t):
         if self._i0 is None:
             self._bind(mbs)
-        th = self._read(mbs)
-        th_l = th.tolist()
+        if self._all_scalar:
+            # a few hinges: Python floats all the way, the same operations as the vectorised read
+            hk = self._hooks
+            q = (hk.q_ext(mbs) if self._need_ext else hk.q(mbs)) if hk is not None else \
+                np.append(mbs.systemData.GetODE2Coordinates(), 0.0)
+            item = q.item
+            th_l = [item(a) - item(b) + o for a, b, o in self._pairs]
+        else:
+            th = self._read(mbs)
+            th_l = th.tolist()
         rows = self._rows
         for i, f in self._scalar:
             # the operations of hb.commit on Python floats: identical numbers, no numpy overhead

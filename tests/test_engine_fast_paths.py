@@ -138,3 +138,34 @@ def test_hinge_histories_with_interleaved_and_mixed_laws():
         assert np.array_equal(hs.moment(nm)[1:], ref_m[:, j])
         assert hs.state(nm)["moment"] == ref_m[-1, j]
     assert hs.ductility("h1") > 1.0  # the history yields
+
+
+def test_compiled_contact_placement_matches_the_numpy_deck_functions():
+    """Kernel location and Hermite weights vs BuiltDeck.locate / hermite (vectorised numpy)."""
+    from vbi_exudyn.engine import contact_kernels as ck
+    from vbi_exudyn.engine.deck import BuiltDeck
+
+    x_nodes = np.concatenate([np.linspace(0.0, 30.0, 13), np.linspace(32.0, 70.0, 20)[1:]])  # unequal elements
+    deck = BuiltDeck(nodes=list(range(x_nodes.size)), elements=list(range(x_nodes.size - 1)), x_nodes=x_nodes,
+                     element_length=np.diff(x_nodes), support_nodes=[])
+    L = float(x_nodes[-1])
+    rng = np.random.default_rng(5)
+    x = np.concatenate([rng.uniform(-5.0, L + 5.0, 200), x_nodes, [0.0, L, -1e-12, L + 1e-12]])
+    loc, xi, S, dS, road, changed = ck.locate_shape(x, x_nodes, deck.element_length, L, np.full(x.size, -2))
+    on = ~road
+    e, xi_ref = deck.locate(x[on])
+    S_ref, dS_ref = deck.hermite(e, xi_ref)
+    assert np.array_equal(loc[on], e) and np.allclose(xi[on], xi_ref, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(S[on], S_ref, rtol=0, atol=1e-12)  # weights O(1) and O(le)
+    np.testing.assert_allclose(dS[on], dS_ref, rtol=0, atol=1e-12)
+    assert np.array_equal(road, (x < 0.0) | (x > L)) and changed.all()
+    assert np.all(loc[x < 0.0] == ck.ROAD) and np.all(loc[x > L] == ck.ROAD_EXIT)
+    assert np.all(S[road] == [1.0, 0.0, 0.0, 0.0]) and np.all(dS[road] == 0.0)
+    # the weights reproduce a cubic exactly: w(x) = x^3 on one element from its nodal values/slopes
+    k = 7
+    a, b = x_nodes[k], x_nodes[k + 1]
+    pts = np.linspace(a, b, 9)
+    _, _, Sp, dSp, _, _ = ck.locate_shape(pts, x_nodes, deck.element_length, L, np.zeros(9, np.int64))
+    nodal = np.array([a ** 3, 3 * a ** 2, b ** 3, 3 * b ** 2])
+    np.testing.assert_allclose(Sp[:-1] @ nodal, pts[:-1] ** 3, rtol=1e-12)
+    np.testing.assert_allclose(dSp[:-1] @ nodal, 3 * pts[:-1] ** 2, rtol=1e-12)

@@ -33,7 +33,6 @@ from typing import List
 
 import numpy as np
 
-from . import contact_kernels as ck
 from ._exu import eii
 from .deck import BuiltDeck, BuiltGround
 from .hooks import DISCONTINUOUS_REPEAT
@@ -60,6 +59,9 @@ class ContactSet:
     def __init__(self, mbs, *, deck: BuiltDeck, approach_ground: BuiltGround, exit_ground: BuiltGround,
                  vehicles: List[BuiltVehicle],
                  deck_length: float, duration: float, dt: float, unilateral: bool, roughness=None):
+        # compiled kernels, imported only when a model has vehicles (numba costs ~1 s and ~50 MB)
+        from . import contact_kernels
+        self._ck = contact_kernels
         self.deck = deck
         self.grounds = {ROAD: approach_ground, ROAD_EXIT: exit_ground}
         self.vehicles = vehicles
@@ -163,7 +165,7 @@ class ContactSet:
     # ------------------------------------------------------------------ after Assemble
     def finalize(self, mbs, n_ode2: int) -> None:
         """Global coordinate indices (call after ``mbs.Assemble()``)."""
-        ck.warm_up()
+        self._ck.warm_up()
         self.dummy = n_ode2  # index of an appended zero in the extended state vector
         ltg = mbs.systemData.GetNodeLTGODE2
         self.deck_base = np.array([ltg(nd)[0] for nd in self.deck.nodes], dtype=int)
@@ -185,6 +187,7 @@ class ContactSet:
         self._gidx = np.full((self.n, 11), self.dummy, dtype=np.int64)
         self._gidx[:, 8], self._gidx[:, 9], self._gidx[:, 10] = self.vy_idx, self.vx_idx, self.th_idx
         self._par = np.zeros((self.n, 10))
+        ck = self._ck
         for k, col in ((ck.LEVER, self.lever), (ck.H, self.h), (ck.Y_REF, self.vy_ref), (ck.X_REF, self.vx_ref),
                        (ck.KY, self.ky), (ck.CY, self.cy), (ck.KX, self.kx), (ck.CX, self.cx), (ck.MU, self.mu_x)):
             self._par[:, k] = col
@@ -224,7 +227,7 @@ class ContactSet:
         x = self._material(s_travel, q_ext)
         self.x, self.vx = x, vx
         self.flips.fill(0)
-        loc, xi, S, dS, road, changed = ck.locate_shape(x, self.deck.x_nodes, self.deck.element_length, self.L,
+        loc, xi, S, dS, road, changed = self._ck.locate_shape(x, self.deck.x_nodes, self.deck.element_length, self.L,
                                                        self.location)
         if self.roughness is not None:
             self.r = np.asarray(self.roughness.elevation(x), dtype=float)
@@ -273,13 +276,13 @@ class ContactSet:
         """Send the spring offsets (x, y) that changed since last sent (``only``: these wheels):
         anchor on the road, joint gap and tyre slip, wheel height plus roughness, minus the
         explicit force over the stiffness."""
-        ox, oy, diff = ck.spring_offsets(self.x, self._road, self.gap_offset, self.slip, self.r, self.extra,
+        ox, oy, diff = self._ck.spring_offsets(self.x, self._road, self.gap_offset, self.slip, self.r, self.extra,
                                          self._par, self._off_sent)
         if only is not None:
             mask = np.zeros(self.n, dtype=bool)
             mask[only] = True
             diff &= mask
-        conn, a, b = ck.send_list(self._conn_of, ox, oy, diff, self._off_sent)
+        conn, a, b = self._ck.send_list(self._conn_of, ox, oy, diff, self._off_sent)
         set_obj = mbs.SetObjectParameter
         for cn, ax, by in zip(conn.tolist(), a.tolist(), b.tolist()):
             set_obj(cn, "offset", [ax, by, 0.0])
@@ -293,7 +296,7 @@ class ContactSet:
         coordinate is held within [0, L] until the wheel rolls off the far end.
         """
         if self._lo is not None:
-            x, same = ck.material_fast(s_travel, self.shift, self.L, self._lo, self._hi)
+            x, same = self._ck.material_fast(s_travel, self.shift, self.L, self._lo, self._hi)
             if same:
                 # common case: every wheel stays on the road or deck it was on, away from the joints,
                 # so nothing enters, leaves or waits at a joint (the general branch would return x)
@@ -328,14 +331,14 @@ class ContactSet:
     def _update_extra(self, q_ext) -> None:
         """Explicit force (x, y) for the convective contact velocity and the longitudinal damper."""
         extra = np.empty((self.n, 2))
-        ck.explicit_force(q_ext, self.dS, self._gidx, self._par, self.vx, self.r_slope, self.in_contact, extra)
+        self._ck.explicit_force(q_ext, self.dS, self._gidx, self._par, self.vx, self.r_slope, self.in_contact, extra)
         self.extra = extra
 
     # ------------------------------------------------------------------ forces from the state
     def _kinematics(self, q_ext: np.ndarray, v_ext: np.ndarray):
         """Contact force (compression positive) [N], tyre compression [m] and longitudinal tyre force
         (connector convention: the vehicle feels -f) [N] of every wheel, as if all were in contact."""
-        return ck.kinematics(q_ext, v_ext, self.S, self._gidx, self._par, self.r, self.extra, self._road, self.x,
+        return self._ck.kinematics(q_ext, v_ext, self.S, self._gidx, self._par, self.r, self.extra, self._road, self.x,
                              self.gap_offset, self.slip)
 
     def forces(self, q_ext: np.ndarray, v_ext: np.ndarray):
@@ -353,7 +356,7 @@ class ContactSet:
         must be repeated (:func:`~vbi_exudyn.engine.contact_kernels.tyre_return_mapping`)."""
         if not self._friction:
             return False
-        new, moved, n_over, repeat = ck.tyre_return_mapping(f, fn, self._par, self.slip, self.slip_c, self.in_contact,
+        new, moved, n_over, repeat = self._ck.tyre_return_mapping(f, fn, self._par, self.slip, self.slip_c, self.in_contact,
                                                             SLIP_TOL, SLIP_REPEAT_TOL)
         if not moved.any():
             return False
@@ -392,7 +395,7 @@ class ContactSet:
         # in contact iff the contact force would be compressive (a separating damper can make it
         # tensile while the spring is still compressed: landing on compression alone would chatter);
         # a wheel switched twice within one step stays airborne for this step
-        lift, land = ck.active_set(fn, comp, self.in_contact, self.flips, self.ky, TENSION_TOL, PENETRATION_TOL)
+        lift, land = self._ck.active_set(fn, comp, self.in_contact, self.flips, self.ky, TENSION_TOL, PENETRATION_TOL)
         if not (lift.any() or land.any()):
             return DISCONTINUOUS_REPEAT if slid else 0.0
         for c in np.flatnonzero(lift | land):

@@ -273,15 +273,13 @@ class ContactSet:
             self._gidx[c, :4], self._gidx[c, 4:8] = self.idx_y[c], self.idx_x[c]
 
     def _send_offsets(self, mbs, only=None) -> None:
-        """Send the spring offsets (x, y) that changed since last sent (``only``: these wheels):
+        """Send the spring offsets (x, y) that changed since last sent (``only``: mask of wheels):
         anchor on the road, joint gap and tyre slip, wheel height plus roughness, minus the
         explicit force over the stiffness."""
         ox, oy, diff = self._ck.spring_offsets(self.x, self._road, self.gap_offset, self.slip, self.r, self.extra,
                                          self._par, self._off_sent)
-        if only is not None:
-            mask = np.zeros(self.n, dtype=bool)
-            mask[only] = True
-            diff &= mask
+        if only is not None:  # a boolean mask of the wheels to consider
+            diff &= only
         conn, a, b = self._ck.send_list(self._conn_of, ox, oy, diff, self._off_sent)
         set_obj = mbs.SetObjectParameter
         for cn, ax, by in zip(conn.tolist(), a.tolist(), b.tolist()):
@@ -362,7 +360,7 @@ class ContactSet:
             return False
         self.slip[moved] = new[moved]
         self._slip_moved = True
-        self._send_offsets(mbs, only=np.flatnonzero(moved))
+        self._send_offsets(mbs, only=moved)
         self.slide_events += int(n_over)
         if not repeat:
             return False

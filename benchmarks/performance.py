@@ -7,7 +7,8 @@ functions called inside Newton (hinge laws, bearing friction; timed by wrapping 
 * bridge alone (the 3-span reference viaduct, flexible piers with hinges, bearings), 20 s record,
   vs the same model in OpenSeesPy at the same dt with its fastest system of equations;
 * the reference seismic VBI case (viaduct, 10 vehicles in traffic, 20 s record, dt 1 ms):
-  simulated seconds per wall second;
+  simulated seconds per wall second, and in a separate run the number and time of the Exudyn
+  parameter calls that move the contacts (the floor of the Python share with this design);
 * scaling with the number of vehicles (0, 5, 10, 20) and deck elements (60, 120, 240) with the
   fitted growth exponent (wall ~ n^p).
 
@@ -69,6 +70,52 @@ def _vbi_case(kind, n_vehicles, elements_per_span, duration, dt, q):
                peak_P1=float(np.abs(res["pier/P1/top/ux_rel"]).max()), sim=duration))
 
 
+class _TimedCalls:
+    """Stand-in for the MainSystem passed to the contact update that times its Exudyn parameter calls."""
+
+    def __init__(self, mbs, spent):
+        self._mbs, self._spent = mbs, spent
+
+    def _timed(self, name, *a):
+        t0 = time.perf_counter()
+        r = getattr(self._mbs, name)(*a)
+        self._spent[0] += time.perf_counter() - t0
+        self._spent[1] += 1
+        return r
+
+    def SetMarkerParameter(self, *a):
+        return self._timed("SetMarkerParameter", *a)
+
+    def SetObjectParameter(self, *a):
+        return self._timed("SetObjectParameter", *a)
+
+    def __getattr__(self, k):
+        return getattr(self._mbs, k)
+
+
+def _call_census(n_vehicles, duration, dt, q):
+    """The VBI case once more, timing the Exudyn calls the contact update makes (marker positions,
+    spring offsets, connector switches): the part of the Python time no Python-side change removes.
+    The timing wrapper adds ~0.15 us per call, so the share is an upper bound."""
+    from vbi_exudyn.engine import contact
+
+    spent = [0.0, 0]
+    for name in ("place", "post_newton"):
+        f = getattr(contact.ContactSet, name)
+
+        def g(self, mbs, *a, _f=f):
+            return _f(self, _TimedCalls(mbs, spent), *a)
+        setattr(contact.ContactSet, name, g)
+    q2 = type("Q", (), {"put": lambda self, d: setattr(self, "d", d)})()
+    _vbi_case("census", n_vehicles, 10, duration, dt, q2)
+    d = q2.d
+    q.put(dict(case=f"VBI {n_vehicles} vehicles: Exudyn calls", wall=d["wall"], run=d["run"], steps=d["steps"],
+               newton=d["newton"], jac=d["jac"], py=d["py"], uf=d["uf"], rss=d["rss"], coords=d["coords"],
+               peak_P1=d["peak_P1"], sim=duration,
+               note=f"{spent[1] / d['steps']:.1f} calls/step, {1e6 * spent[0] / d['steps']:.1f} us/step = "
+                    f"{100 * spent[0] / d['run']:.0f} % of the run"))
+
+
 def _opensees_case(system, duration, dt, q):
     sys.path.insert(0, str(ROOT / "tests"))
     sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -116,6 +163,7 @@ def main(argv=None):
     ref = run(_vbi_case, "VBI 10 vehicles dt=0.001", 10, 10, T, 1e-3)
     ref["ratio"] = f"{ref['sim'] / ref['run']:.2f} sim s / wall s"
     rows.append(ref)
+    rows.append(run(_call_census, 10, T, 1e-3))
     nv = [0, 5, 10, 20]
     tv = []
     for n in nv:

@@ -328,21 +328,17 @@ def _bearing_channels(rec: Recorder, sub: BuiltSubstructure, mon) -> None:
                      lambda q, v, a: mon.slip + mon.limit)
 
     def derived(ch):
-        shear, unseated = [], []
-        for k, b in enumerate(sub.bearings):
-            key = f"bearing/{b.name}"
-            u = ch[f"{key}/ux_rel"]
-            stop = np.sign(u) * mon.k_stop[k] * np.maximum(np.abs(u) - mon.gap[k], 0.0)
-            if k in fr:
-                lim = ch[f"_{key}/limit"]
-                f = np.clip(mon.k_stick[fr[k]] * (u - ch[f"_{key}/slip"]), -lim, lim)
-            else:
-                f = ch[f"_{key}/shear_linear"]
-            shear.append(f + stop)
-            flag = np.maximum.accumulate(np.abs(u) > mon.seat[k]) if u.size else np.zeros(0, dtype=bool)
-            unseated.append(flag.astype(float))
-            mon.unseated[k] = bool(flag[-1]) if flag.size else False
-        return shear + unseated
+        names = [b.name for b in sub.bearings]
+        u = np.stack([ch[f"bearing/{nm}/ux_rel"] for nm in names], axis=1)  # (time, bearing)
+        f_lin = np.stack([ch[f"_bearing/{nm}/shear_linear"] if k not in fr else np.zeros(len(u))
+                          for k, nm in enumerate(names)], axis=1)
+        slip = np.stack([ch[f"_bearing/{names[k]}/slip"] for k in mon.friction], axis=1) if fr else None
+        lim = np.stack([ch[f"_bearing/{names[k]}/limit"] for k in mon.friction], axis=1) if fr else None
+        shear = mon.shear_from(u, f_lin, slip, lim)
+        flag = np.maximum.accumulate(np.abs(u) > mon.seat, axis=0) if len(u) else np.zeros_like(u, dtype=bool)
+        if len(u):
+            mon.unseated[:] = flag[-1]
+        return list(shear.T) + list(flag.T.astype(float))
 
     rec.derived([f"bearing/{b.name}/shear_force" for b in sub.bearings]
                 + [f"bearing/{b.name}/unseated" for b in sub.bearings],

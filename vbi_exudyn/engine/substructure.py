@@ -277,10 +277,18 @@ class BearingMonitor:
         u = q[self.ix_d] - q[self.ix_s]
         ud = v[self.ix_d] - v[self.ix_s]
         f = np.where(self.h_con, ae[self.h_ae], self.kx * u + self.cx * ud)
+        return self.shear_from(u, f, np.array(self.slip), np.array(self.limit))
+
+    def shear_from(self, u, f_linear, slip, limit) -> np.ndarray:
+        """Shear force [N] from the relative displacement ``u`` and the linear (constraint or spring)
+        force of every bearing (last axis: bearings, any leading axes, e.g. time), adding stoppers
+        and replacing friction bearings' force by the Coulomb law of ``slip`` and ``limit`` (last
+        axis: friction bearings)."""
         stop = np.sign(u) * self.k_stop * np.maximum(np.abs(u) - self.gap, 0.0)
+        f = np.array(f_linear, dtype=float)
         if self.friction:
-            up, lim = np.array(self.slip), np.array(self.limit)
-            f[self.friction] = np.clip(self.k_stick * (u[self.friction] - up), -lim, lim)
+            fr = self.friction
+            f[..., fr] = np.clip(self.k_stick * (u[..., fr] - slip), -limit, limit)
         return f + stop
 
     def normal_forces(self, mbs) -> np.ndarray:

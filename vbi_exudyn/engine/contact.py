@@ -132,7 +132,6 @@ class ContactSet:
         self.location = np.full(n, -2, dtype=int)     # element index, ROAD, or -2 before the first update
         self.shift = np.zeros(n)  # travel distance minus material coordinate, changed at expansion joints
         self.gap_offset = np.zeros(n)
-        self._had_gap = np.zeros(n, dtype=bool)
         self.direction = np.array([vehicles[r["iv"]].placement.direction for r in rows], dtype=int)
         self.in_contact = np.ones(n, dtype=bool)
         self.flips = np.zeros(n, dtype=int)

@@ -98,8 +98,6 @@ class Results:
             ``directory`` is a file, lies under a file, is not writable, or (``overwrite=False``)
             already holds ``<stem>.h5``.
         """
-        import h5py
-
         self.check_finite()
         d = check_output_dir(directory, field="directory")
         target = d / f"{stem}.h5"
@@ -108,15 +106,8 @@ class Results:
         if target.exists() and not overwrite:
             raise SpecError("directory", str(d), f"already holds {target.name}; pass overwrite=True or "
                             "choose another directory")
-        with atomic_file(target) as tmp:
-            with h5py.File(tmp, "w") as f:
-                f.attrs["complete"] = bool(self.complete)
-                f.attrs["meta"] = json.dumps(self.meta, default=str)
-                f.create_dataset("time", data=self.time).attrs["unit"] = "s"
-                g = f.create_group("channels")
-                for n, v in self.channels.items():
-                    ds = g.create_dataset(n, data=v)
-                    ds.attrs["unit"] = self.units.get(n, "")
+        write_h5(target, time=self.time, channels=self.channels, units=self.units,
+                 attrs={"complete": bool(self.complete), "meta": json.dumps(self.meta, default=str)})
         _write_json_atomic(d / "summary.json", {"complete": self.complete, "meta": self.meta,
                                                 "channels": self.summary()})
         return d
@@ -145,6 +136,21 @@ class Results:
         f["channels"].visititems(visit)
         return cls(time=f["time"][...], channels=ch, units=units, meta=json.loads(f.attrs["meta"]),
                    complete=bool(f.attrs["complete"]))
+
+
+def write_h5(path, *, time, channels, units, attrs) -> None:
+    """The one HDF5 writer (results and study runs): ``attrs`` on the root, ``time`` [s] and one
+    dataset per channel under ``channels/`` with its ``unit`` attribute; written atomically."""
+    import h5py
+
+    with atomic_file(path) as tmp:
+        with h5py.File(tmp, "w") as f:
+            for k, v in attrs.items():
+                f.attrs[k] = v
+            f.create_dataset("time", data=time).attrs["unit"] = "s"
+            g = f.create_group("channels")
+            for n, v in channels.items():
+                g.create_dataset(n, data=v).attrs["unit"] = units.get(n, "")
 
 
 def _write_json_atomic(path: Path, obj) -> None:

@@ -143,20 +143,14 @@ class StudyStore:
         atomic_write_text(self.root / MANIFEST, "\n".join(lines) + ("\n" if lines else ""))
 
     def _write_h5(self, path: Path, rec: dict, payload: dict) -> None:
-        import h5py
+        from ..results import write_h5
 
-        with atomic_file(path) as tmp:
-            with h5py.File(tmp, "w") as f:
-                f.attrs["key"] = rec["key"]
-                f.attrs["params"] = json.dumps(jsonable(rec["params"]))
-                f.attrs["metrics"] = json.dumps(jsonable(rec["metrics"]))
-                f.attrs["meta"] = json.dumps(jsonable(payload.get("meta", {})))
-                f.attrs["summary"] = json.dumps(jsonable(payload.get("summary", {})))
-                f.attrs["complete"] = bool(payload.get("complete", True))
-                f.create_dataset("time", data=payload["time"]).attrs["unit"] = "s"
-                g = f.create_group("channels")
-                for n, v in payload["channels"].items():
-                    g.create_dataset(n, data=v).attrs["unit"] = payload.get("units", {}).get(n, "")
+        write_h5(path, time=payload["time"], channels=payload["channels"], units=payload.get("units", {}),
+                 attrs={"key": rec["key"], "params": json.dumps(jsonable(rec["params"])),
+                        "metrics": json.dumps(jsonable(rec["metrics"])),
+                        "meta": json.dumps(jsonable(payload.get("meta", {}))),
+                        "summary": json.dumps(jsonable(payload.get("summary", {}))),
+                        "complete": bool(payload.get("complete", True))})
 
 
 def load_run(out_dir, key: str):

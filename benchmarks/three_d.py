@@ -46,11 +46,11 @@ def records():
 def scenario_3d(duration, iterate_tyre_slip=True):
     rv3, lib = _load("reference_viaduct_3d"), _load("vehicle_library_3d")
     h1, h2, v = records()
-    veh = tuple(vx.VehiclePlacement3D(vehicle=lib.make_vehicle_3d(kind, name), lane=lane, entry_time=t0,
+    veh = tuple(vx.VehiclePlacement(vehicle=lib.make_vehicle_3d(kind, name), lane=lane, entry_time=t0,
                                       direction=1 if lane == "L1" else -1, speed=vx.SpeedProfile.constant(SPEED))
                 for name, kind, lane, t0 in FLEET)
-    return vx.Scenario3D(deck=rv3.deck(), substructure=rv3.substructure(), vehicles=veh, duration=duration, dt=1e-3,
-                         excitation=vx.Excitation3D.uniform(longitudinal=h1, transverse=h2, vertical=v, incidence_deg=30.0),
+    return vx.Scenario(deck=rv3.deck(), vehicles=veh, duration=duration, dt=1e-3,
+                         excitation=vx.Excitation.uniform(longitudinal=h1, transverse=h2, vertical=v, incidence_deg=30.0),
                          iterate_tyre_slip=iterate_tyre_slip, name="benchmark_3d")
 
 
@@ -69,7 +69,7 @@ def run_case(kind, duration):
     if kind == "2D":
         model = vx.compile_scenario(scenario_2d(duration))
     else:
-        model = vx.compile_scenario_3d(scenario_3d(duration, iterate_tyre_slip=kind == "3D"))
+        model = vx.compile_scenario(scenario_3d(duration, iterate_tyre_slip=kind == "3D"))
     t_build = time.perf_counter() - t0
     m = model.run().meta
     return {"model": kind, "build_s": t_build, "wall_s": m["wall_time_s"], "steps": m["steps"],

@@ -24,7 +24,8 @@ publication:
 * pier transverse hinge = longitudinal hinge (circular column); pier torsion G J_col with
   J_col = pi D^4 / 32, 50 % cracked; cap inertia of a 10 x 2.5 x 2 m block of 100 t.
 
-The piers are the 3D substructure's flexible ANCF columns (``Pier3DSpec(kind='flexible')``).
+The piers are the spatial substructure's flexible ANCF columns (``PierSpec(kind='flexible')`` under a
+``DeckSpec(space='spatial')``).
 """
 from __future__ import annotations
 
@@ -34,7 +35,6 @@ import os
 
 import vbi_exudyn as vx
 from vbi_exudyn.hysteresis import Bilinear
-from vbi_exudyn.specs.three_d_substructure import Pier3DSpec, fixed_bearing_3d, movable_bearing_3d
 
 
 def _reference_2d():
@@ -54,19 +54,23 @@ TRANSVERSE = {"width": 10.5, "I_lateral": 4.0, "J": 0.025, "G": 7.9e10, "lane_wi
 LAYOUTS = ("fixed_movable",)
 
 
-def deck(*, elements_per_span: int = 20) -> vx.Deck3DSpec:
+def deck(*, elements_per_span: int = 20, supports=None, pier_elements: int = 8, My: float = PIER["My"],
+         cap_rotary_inertia: bool = True) -> vx.DeckSpec:
+    """The spatial deck on its piers and bearings (:func:`supports`, or ``supports`` given)."""
     d, t = DECK, TRANSVERSE
     m = d["mass_per_length"]
-    return vx.Deck3DSpec(spans=SPANS, EI_vertical=d["E"] * d["I"], EI_lateral=d["E"] * t["I_lateral"], GJ=t["G"] * t["J"],
-                         EA=d["E"] * d["A"], mass_per_length=m, torsional_inertia=m * t["width"] ** 2 / 12.0,
-                         width=t["width"], damping_ratio=d["damping_ratio"], elements_per_span=elements_per_span,
-                         lanes=(vx.Lane(name="L1", offset_z=-t["lane_offset"], width=t["lane_width"]),
-                                vx.Lane(name="L2", offset_z=t["lane_offset"], width=t["lane_width"])),
-                         name="viaduct_3d")
+    if supports is None:
+        supports = globals()["supports"](pier_elements=pier_elements, My=My, cap_rotary_inertia=cap_rotary_inertia)
+    return vx.DeckSpec(space="spatial", spans=SPANS, EI=d["E"] * d["I"], EI_lateral=d["E"] * t["I_lateral"],
+                       GJ=t["G"] * t["J"], EA=d["E"] * d["A"], mass_per_length=m, torsional_inertia=m * t["width"] ** 2 / 12.0,
+                       width=t["width"], damping_ratio=d["damping_ratio"], elements_per_span=elements_per_span,
+                       lanes=(vx.Lane(name="L1", offset_z=-t["lane_offset"], width=t["lane_width"]),
+                              vx.Lane(name="L2", offset_z=t["lane_offset"], width=t["lane_width"])),
+                       supports=supports, name="viaduct_3d")
 
 
-def pier(*, elements: int = 8, My: float = PIER["My"], cap_rotary_inertia: bool = True) -> Pier3DSpec:
-    """A 3D pier; ``cap_rotary_inertia=False`` drops the cap's rotary inertia (the 2D model has none)."""
+def pier(*, elements: int = 8, My: float = PIER["My"], cap_rotary_inertia: bool = True, name=None) -> vx.PierSpec:
+    """A spatial pier; ``cap_rotary_inertia=False`` drops the cap's rotary inertia (the 2D model has none)."""
     p = PIER
     I = math.pi * p["D"] ** 4 / 64.0
     A = math.pi * p["D"] ** 2 / 4.0
@@ -77,34 +81,29 @@ def pier(*, elements: int = 8, My: float = PIER["My"], cap_rotary_inertia: bool 
     mc = p["cap_mass"]
     cap_inertia = (mc * (a**2 + c**2) / 12, mc * (a**2 + b**2) / 12, mc * (b**2 + c**2) / 12) if cap_rotary_inertia else (0.0,) * 3
     hinge = Bilinear(k0=EI / (p["Lp_over_D"] * p["D"]), My=My, b=p["b"])
-    return Pier3DSpec(height=p["H"], mass_per_length=p["density"] * A, cap_mass=mc, cap_inertia=cap_inertia,
-                      torsional_inertia_per_length=p["density"] * math.pi * p["D"] ** 4 / 32.0,
-                      hinge_x=hinge, hinge_z=Bilinear(k0=hinge.k0, My=My, b=p["b"]), kind="flexible",
-                      EI_longitudinal=EI, EI_transverse=EI, EA=p["Ec"] * A, GJ=G * J, elements=elements,
-                      damping_ratio=p["damping_ratio"])
+    return vx.PierSpec(height=p["H"], EI=EI, EA=p["Ec"] * A, mass_per_length=p["density"] * A, cap_mass=mc,
+                       cap_inertia=cap_inertia, torsional_inertia_per_length=p["density"] * math.pi * p["D"] ** 4 / 32.0,
+                       hinge_transverse=hinge, hinge=Bilinear(k0=hinge.k0, My=My, b=p["b"]), kind="flexible",
+                       EI_transverse=EI, GJ=G * J, elements=elements, damping_ratio=p["damping_ratio"], name=name)
 
 
-def substructure(*, pier_elements: int = 8, My: float = PIER["My"], cap_rotary_inertia: bool = True) -> vx.Substructure3D:
+def supports(*, pier_elements: int = 8, My: float = PIER["My"], cap_rotary_inertia: bool = True):
+    """The four support lines: two bearings each at z = +-2.5 m (guided movable on A1, P2, A2, fixed on P1)."""
     e = TRANSVERSE["bearing_z"]
     seat = RV2D.SEAT_LENGTH
-
-    def pair(name, support):
-        return (vx.Bearing3D(name=f"{name}L", support=support, z=-e), vx.Bearing3D(name=f"{name}R", support=support, z=e))
-
-    mov = movable_bearing_3d(free="x", seat_length=seat)
-    return vx.Substructure3D(lines=(
-        vx.SupportLine3D(bearings=pair("A1", mov)),
-        vx.SupportLine3D(bearings=pair("P1", fixed_bearing_3d()), pier=pier(elements=pier_elements, My=My, cap_rotary_inertia=cap_rotary_inertia), name="P1"),
-        vx.SupportLine3D(bearings=pair("P2", mov), pier=pier(elements=pier_elements, My=My, cap_rotary_inertia=cap_rotary_inertia), name="P2"),
-        vx.SupportLine3D(bearings=pair("A2", mov))))
+    z = (-e, e)
+    mov = dict(mu=0.0, free="x", seat_length=seat, bearing_offsets=z)
+    kw = dict(elements=pier_elements, My=My, cap_rotary_inertia=cap_rotary_inertia)
+    return (vx.movable_bearing(name="A1", **mov),
+            vx.fixed_bearing(name="P1", bearing_offsets=z, pier=pier(name="P1", **kw)),
+            vx.movable_bearing(name="P2", pier=pier(name="P2", **kw), **mov),
+            vx.movable_bearing(name="A2", **mov))
 
 
 def natural_frequencies(n: int = 8, **kw):
     """[(frequency Hz, kind)] of the 3D bridge alone about its static state."""
-    sc = vx.Scenario3D(deck=deck(**{k: v for k, v in kw.items() if k == "elements_per_span"}),
-                       substructure=substructure(**{k: v for k, v in kw.items() if k != "elements_per_span"}),
-                       duration=0.01, dt=0.005, name="modes_3d")
-    m = vx.compile_scenario_3d(sc).modes(n)
+    sc = vx.Scenario(deck=deck(**kw), duration=0.01, dt=0.005, name="modes_3d")
+    m = vx.compile_scenario(sc).modes(n)
     return list(zip(m.frequencies, m.kinds))
 
 
@@ -124,9 +123,9 @@ def build(*, elements_per_span, pier_elements, duration, dt, pga_scale, incidenc
     h = default_record("horizontal").scaled(pga_scale)
     h2 = h.delayed(2.5).trimmed(0.0, h.duration)
     v = default_record("vertical").scaled(pga_scale)
-    ex = vx.Excitation3D.uniform(longitudinal=h, transverse=h2, vertical=v, incidence_deg=incidence_deg)
-    return vx.Scenario3D(deck=deck(elements_per_span=elements_per_span), substructure=substructure(pier_elements=pier_elements),
-                         duration=duration, dt=dt, excitation=ex, name="reference_viaduct_3d")
+    ex = vx.Excitation.uniform(longitudinal=h, transverse=h2, vertical=v, incidence_deg=incidence_deg)
+    return vx.Scenario(deck=deck(elements_per_span=elements_per_span, pier_elements=pier_elements),
+                       duration=duration, dt=dt, excitation=ex, name="reference_viaduct_3d")
 
 
 if __name__ == "__main__":

@@ -54,8 +54,9 @@ EXTRA_3D = {
 KINDS = tuple(EXTRA_3D)
 
 
-def make_vehicle_3d(kind: str, name: str, *, tyre_friction: float = 0.7) -> vx.Vehicle3DSpec:
-    """A :class:`vbi_exudyn.Vehicle3DSpec` of library ``kind`` called ``name``."""
+def make_vehicle_3d(kind: str, name: str, *, tyre_friction: float = 0.7) -> vx.VehicleSpec:
+    """The library vehicle ``kind`` called ``name`` with its spatial fields (a :class:`vbi_exudyn.VehicleSpec`
+    for a spatial model)."""
     if kind not in EXTRA_3D:
         raise vx.SpecError("vehicle.kind", kind, f"not in the 3D vehicle library; known: {list(EXTRA_3D)}")
     base = LIB2D.make_vehicle(kind, name)
@@ -64,10 +65,10 @@ def make_vehicle_3d(kind: str, name: str, *, tyre_friction: float = 0.7) -> vx.V
     w_load = base.total_mass * g / (2 * len(base.axles))
     # lateral tyre damping: 1 % of critical for the wheel load on the lateral tyre spring
     c_lat = 2 * 0.01 * math.sqrt(e["k_lateral"] * w_load / g)
-    return vx.Vehicle3DSpec(base=base, track_width=e["track_width"], cog_height=e["cog_height"],
-                            roll_inertia=e["roll_inertia"], yaw_inertia=e["yaw_inertia"], k_lateral=e["k_lateral"],
-                            c_lateral=c_lat, tyre_friction=tyre_friction, width=e["width"],
-                            source=f"{kind}: 2D {base.source}; 3D additions representative (models/vehicle_library_3d.py)")
+    return base.replace(track_width=e["track_width"], cog_height=e["cog_height"],
+                        roll_inertia=e["roll_inertia"], yaw_inertia=e["yaw_inertia"], k_lateral=e["k_lateral"],
+                        c_lateral=c_lat, tyre_friction=tyre_friction, width=e["width"],
+                        source=f"{kind}: 2D {base.source}; 3D additions representative (models/vehicle_library_3d.py)")
 
 
 def rollover_thresholds() -> dict:
@@ -86,9 +87,9 @@ def build(*, kind, lane, position, duration, dt):
         "vbi_models_reference_viaduct_3d", os.path.join(os.path.dirname(os.path.abspath(__file__)), "reference_viaduct_3d.py"))
     rv3 = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(rv3)
-    return vx.Scenario3D(deck=rv3.deck(), substructure=rv3.substructure(),
-                         vehicles=(vx.VehiclePlacement3D(vehicle=make_vehicle_3d(kind, kind), lane=lane, position=position),),
-                         duration=duration, dt=dt, name=f"parked3d_{kind}")
+    return vx.Scenario(deck=rv3.deck(),
+                       vehicles=(vx.VehiclePlacement(vehicle=make_vehicle_3d(kind, kind), lane=lane, position=position),),
+                       duration=duration, dt=dt, name=f"parked3d_{kind}")
 
 
 if __name__ == "__main__":

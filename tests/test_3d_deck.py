@@ -7,7 +7,7 @@ import vbi_exudyn as vx
 
 L = 30.0
 M = 12000.0
-P = dict(EI_vertical=1.0e11, EI_lateral=3.0e11, GJ=2.0e10, EA=1.0e11, mass_per_length=M, torsional_inertia=1.0e5,
+P = dict(EI=1.0e11, EI_lateral=3.0e11, GJ=2.0e10, EA=1.0e11, mass_per_length=M, torsional_inertia=1.0e5,
          width=10.0)
 
 
@@ -31,13 +31,13 @@ def test_deck_frequencies_vs_closed_form(GA):
     lateral +0.31 / +0.31 %, torsion +0.05 / +0.02 %; second vertical +1.24 / +1.23 %, second
     torsion +0.19 / +0.09 %; axial (pinned-roller) f = 1/(4L) sqrt(EA/m) +0.03 %.
     """
-    d = vx.Deck3DSpec(spans=(L,), GA=GA, **P)
-    f = vx.compile_scenario_3d(vx.Scenario3D(deck=d, duration=0.01, dt=0.005)).modes(8)
+    d = vx.DeckSpec(space="spatial", spans=(L,), GA=GA, **P)
+    f = vx.compile_scenario(vx.Scenario(deck=d, duration=0.01, dt=0.005)).modes(8)
     ga = d.shear_stiffness
     got = {}
     for fr, k in zip(f.frequencies, f.kinds):
         got.setdefault(k, []).append(fr)
-    ref = {"deck_vertical": [_timoshenko(P["EI_vertical"], ga, 1), _timoshenko(P["EI_vertical"], ga, 2)],
+    ref = {"deck_vertical": [_timoshenko(P["EI"], ga, 1), _timoshenko(P["EI"], ga, 2)],
            "deck_lateral": [_timoshenko(P["EI_lateral"], ga, 1)],
            "deck_torsion": [_torsion(1), _torsion(2)],
            "deck_axial": [1.0 / (4 * L) * math.sqrt(P["EA"] / M)]}
@@ -51,8 +51,8 @@ def test_continuous_deck_torsion_and_lateral():
     """Two equal continuous spans with forks at every line: torsion f1 = that of one span (the
     middle fork decouples them) within 0.5 %; lateral f1 = simply supported span value (the
     antisymmetric mode) within 0.5 %. Measured +0.05 % / +0.3 %."""
-    d = vx.Deck3DSpec(spans=(L, L), **P)
-    f = vx.compile_scenario_3d(vx.Scenario3D(deck=d, duration=0.01, dt=0.005)).modes(8)
+    d = vx.DeckSpec(space="spatial", spans=(L, L), **P)
+    f = vx.compile_scenario(vx.Scenario(deck=d, duration=0.01, dt=0.005)).modes(8)
     tors = [fr for fr, k in zip(f.frequencies, f.kinds) if k == "deck_torsion"]
     lat = [fr for fr, k in zip(f.frequencies, f.kinds) if k == "deck_lateral"]
     assert abs(tors[0] / _torsion(1) - 1) < 0.005, (tors[0], _torsion(1))
@@ -63,10 +63,10 @@ def test_self_weight_deflection():
     """Self-weight (consistent nodal loads of the linear elements) of a simply supported span:
     midspan and quarter-point deflections vs 5 w L^4 / (384 EI) and the elastic line within 1 %
     (measured -0.37 / -0.39 % with 20 elements: the linear elements are slightly stiff)."""
-    d = vx.Deck3DSpec(spans=(L,), **P)
-    res = vx.simulate_3d(vx.Scenario3D(deck=d, duration=0.01, dt=0.005, outputs=vx.Output3DSpec(deck_points=(15.0, 7.5))))
+    d = vx.DeckSpec(space="spatial", spans=(L,), **P)
+    res = vx.simulate(vx.Scenario(deck=d, duration=0.01, dt=0.005, outputs=vx.OutputSpec(deck_points=(15.0, 7.5))))
     w = M * 9.81
-    EI = P["EI_vertical"]
+    EI = P["EI"]
     ref_mid = -5 * w * L**4 / (384 * EI)
     ref_q = -w * 7.5 * (L**3 - 2 * L * 7.5**2 + 7.5**3) / (24 * EI)
     assert abs(res["deck/x=15/uy"][0] / ref_mid - 1) < 0.01, (res["deck/x=15/uy"][0], ref_mid)
@@ -81,8 +81,8 @@ def test_core_support_reactions_are_the_statics_of_the_continuous_beam():
     +0.07 / -0.04 / +0.07 %. (With LoadMassProportional on the ANCF beam elements the end
     reactions were -6.6 / +6.7 %: it puts each element's weight at its +x end, so the deck uses
     nodal loads.)"""
-    d = vx.Deck3DSpec(spans=(L, L), elements_per_span=20, **P)
-    res = vx.simulate_3d(vx.Scenario3D(deck=d, duration=0.2, dt=0.01))
+    d = vx.DeckSpec(space="spatial", spans=(L, L), elements_per_span=20, **P)
+    res = vx.simulate(vx.Scenario(deck=d, duration=0.2, dt=0.01))
     wL = M * 9.81 * L
     for nm, ref in (("s0", 3 / 8 * wL), ("s1", 10 / 8 * wL), ("s2", 3 / 8 * wL)):
         N = res[f"bearing/{nm}/normal_force"]

@@ -10,7 +10,7 @@ import vbi_exudyn as vx
 from vbi_exudyn.records import GroundMotion
 
 L = 30.0
-DECK = dict(EI_vertical=1.0e11, EI_lateral=3.0e11, GJ=2.0e10, EA=1.0e11, mass_per_length=12000.0,
+DECK = dict(EI=1.0e11, EI_lateral=3.0e11, GJ=2.0e10, EA=1.0e11, mass_per_length=12000.0,
             torsional_inertia=1.0e5, width=10.0)
 
 
@@ -25,9 +25,9 @@ def test_incidence_rotates_the_horizontal_components():
     (1e-12 m); the vertical component goes to y."""
     h1, h2, vert = _burst(2.0, 3.0, name="h1"), _burst(1.3, 2.0, name="h2"), _burst(4.0, 1.0, name="v")
     th = 30.0
-    d = vx.Deck3DSpec(spans=(L,), elements_per_span=4, **DECK)
-    ex = vx.Excitation3D.uniform(longitudinal=h1, transverse=h2, vertical=vert, incidence_deg=th)
-    res = vx.simulate_3d(vx.Scenario3D(deck=d, duration=1.0, dt=5e-3, excitation=ex, deck_self_weight=False))
+    d = vx.DeckSpec(space="spatial", spans=(L,), elements_per_span=4, **DECK)
+    ex = vx.Excitation.uniform(longitudinal=h1, transverse=h2, vertical=vert, incidence_deg=th)
+    res = vx.simulate(vx.Scenario(deck=d, duration=1.0, dt=5e-3, excitation=ex, deck_self_weight=False))
     t = res.time
     u1, u2, uv = h1.at(t).disp, h2.at(t).disp, vert.at(t).disp
     c, s = math.cos(math.radians(th)), math.sin(math.radians(th))
@@ -40,11 +40,11 @@ def test_incidence_90_equals_transverse_component():
     """H1 at 90 degrees drives the bridge exactly like the same record given as the transverse
     component at 0 degrees (deck midspan uz, 1e-9 relative)."""
     gm = _burst(3.0, 2.0)
-    d = vx.Deck3DSpec(spans=(L,), elements_per_span=6, damping_ratio=0.02, **DECK)
-    r90 = vx.simulate_3d(vx.Scenario3D(deck=d, duration=1.0, dt=5e-3, deck_self_weight=False,
-                                       excitation=vx.Excitation3D.uniform(longitudinal=gm, incidence_deg=90.0)))
-    r0 = vx.simulate_3d(vx.Scenario3D(deck=d, duration=1.0, dt=5e-3, deck_self_weight=False,
-                                      excitation=vx.Excitation3D.uniform(transverse=gm)))
+    d = vx.DeckSpec(space="spatial", spans=(L,), elements_per_span=6, damping_ratio=0.02, **DECK)
+    r90 = vx.simulate(vx.Scenario(deck=d, duration=1.0, dt=5e-3, deck_self_weight=False,
+                                       excitation=vx.Excitation.uniform(longitudinal=gm, incidence_deg=90.0)))
+    r0 = vx.simulate(vx.Scenario(deck=d, duration=1.0, dt=5e-3, deck_self_weight=False,
+                                      excitation=vx.Excitation.uniform(transverse=gm)))
     a, b = r90["deck/x=15/uz"], r0["deck/x=15/uz"]
     assert np.abs(a - b).max() <= 1e-9 * np.abs(b).max() + 1e-15
     assert np.abs(r90["deck/x=15/ux"] - r0["deck/x=15/ux"]).max() < 1e-12  # axial shortening of the bent deck only
@@ -69,9 +69,9 @@ def test_transverse_excitation_vs_modal_superposition():
     (closed-form frequencies, strain-rate damping zeta_n = beta w_n / 2) within 2 % (measured
     -0.8 %: the elements' lateral frequencies are +0.3 % high)."""
     gm = _burst(6.0, 2.0)
-    d = vx.Deck3DSpec(spans=(L,), elements_per_span=20, damping_ratio=0.02, **DECK)
-    res = vx.simulate_3d(vx.Scenario3D(deck=d, duration=3.0, dt=2e-3, deck_self_weight=False,
-                                       excitation=vx.Excitation3D.uniform(transverse=gm)))
+    d = vx.DeckSpec(space="spatial", spans=(L,), elements_per_span=20, damping_ratio=0.02, **DECK)
+    res = vx.simulate(vx.Scenario(deck=d, duration=3.0, dt=2e-3, deck_self_weight=False,
+                                       excitation=vx.Excitation.uniform(transverse=gm)))
     rel = res["deck/x=15/uz"] - res["ground/default/uz"]
     beta = d.stiffness_damping_coefficient
     EI, GA, m = DECK["EI_lateral"], d.shear_stiffness, DECK["mass_per_length"]
@@ -88,4 +88,4 @@ def test_transverse_excitation_vs_modal_superposition():
 @pytest.mark.parametrize("angle", [-1.0, 360.5, "east"])
 def test_bad_incidence_angle(angle):
     with pytest.raises(vx.SpecError, match="incidence_deg"):
-        vx.GroundMotion3D(longitudinal=_burst(1.0, 1.0), incidence_deg=angle)
+        vx.GroundExcitation(longitudinal=_burst(1.0, 1.0), incidence_deg=angle)

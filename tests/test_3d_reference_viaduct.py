@@ -30,9 +30,8 @@ def test_reference_viaduct_3d_reproduces_2d_under_longitudinal_and_vertical():
     T, dt = 6.0, 2e-3
     r2 = vx.simulate(vx.Scenario(deck=rv.viaduct(elements_per_span=10), duration=T, dt=dt,
                                  excitation=vx.Excitation.uniform(longitudinal=gh, vertical=gv)))
-    r3 = vx.simulate_3d(vx.Scenario3D(deck=rv3.deck(elements_per_span=20),
-                                      substructure=rv3.substructure(pier_elements=8, cap_rotary_inertia=False),
-                                      duration=T, dt=dt, excitation=vx.Excitation3D.uniform(longitudinal=gh, vertical=gv)))
+    r3 = vx.simulate(vx.Scenario(deck=rv3.deck(elements_per_span=20, pier_elements=8, cap_rotary_inertia=False),
+                                 duration=T, dt=dt, excitation=vx.Excitation.uniform(longitudinal=gh, vertical=gv)))
     pk = lambda r, k: float(np.abs(r[k]).max())  # noqa: E731
     pairs = {
         "P1 drift": (pk(r2, "pier/P1/top/ux_rel"), pk(r3, "pier/P1/top/ux_rel")),
@@ -66,7 +65,7 @@ def test_vehicle_library_3d():
     th = lib.rollover_thresholds()
     for k in lib.KINDS:
         v = lib.make_vehicle_3d(k, k)
-        assert v.base.axles == lib2.make_vehicle(k, k).axles
+        assert v.axles == lib2.make_vehicle(k, k).axles
         assert v.width <= 3.5
     assert th["passenger_car"] > 1.0
     assert all(0.5 < th[k] < 0.8 for k in ("two_axle_truck", "dump_truck"))

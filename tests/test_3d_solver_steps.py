@@ -16,7 +16,8 @@ import pytest
 
 import vbi_exudyn as vx
 from vbi_exudyn.engine.output_grid import SolverWarning
-from vbi_exudyn.engine.three_d.model import compile_scenario_3d, newton_abs_tol_3d
+from vbi_exudyn.engine.model import compile_scenario
+from vbi_exudyn.engine.three_d.model import newton_abs_tol_3d
 
 from test_3d_ground import DECK, L, _burst  # the same deck and burst as the incidence test
 
@@ -24,8 +25,8 @@ H1, H2, V = _burst(2.0, 3.0, name="h1"), _burst(1.3, 2.0, name="h2"), _burst(4.0
 
 
 def _scenario():
-    ex = vx.Excitation3D.uniform(longitudinal=H1, transverse=H2, vertical=V, incidence_deg=30.0)
-    return vx.Scenario3D(deck=vx.Deck3DSpec(spans=(L,), elements_per_span=4, **DECK), duration=1.0, dt=5e-3,
+    ex = vx.Excitation.uniform(longitudinal=H1, transverse=H2, vertical=V, incidence_deg=30.0)
+    return vx.Scenario(deck=vx.DeckSpec(space="spatial", spans=(L,), elements_per_span=4, **DECK), duration=1.0, dt=5e-3,
                          excitation=ex, deck_self_weight=False, name="burst3d")
 
 
@@ -39,7 +40,7 @@ def test_unloaded_3d_deck_runs_at_the_requested_step():
     assert newton_abs_tol_3d(sc) == pytest.approx(1e-13 * DECK["EA"])  # EA dominates the weight here
     with warnings.catch_warnings():
         warnings.simplefilter("error", SolverWarning)
-        res = vx.simulate_3d(sc)
+        res = vx.simulate(sc)
     assert res.complete
     s = res.meta["solver"]
     assert s["step_reductions"] == 0 and s["interpolated_samples"] == 0 and s["min_step"] == sc.dt
@@ -50,8 +51,8 @@ def test_unloaded_3d_deck_runs_at_the_requested_step():
 
 def test_3d_step_reductions_warn_and_keep_the_output_grid_uniform():
     sc = _scenario()
-    ref = vx.simulate_3d(sc)
-    m = compile_scenario_3d(sc)
+    ref = vx.simulate(sc)
+    m = compile_scenario(sc)
     m._settings.timeIntegration.newton.absoluteTolerance = 1e-6  # the former fixed tolerance
     with pytest.warns(SolverWarning, match="reduced the time step"):
         res = m.run()
@@ -77,7 +78,7 @@ def test_3d_step_reductions_warn_and_keep_the_output_grid_uniform():
 
 def test_3d_solver_failure_names_time_reason_and_item():
     # Newton tolerances no step can meet (1e-30): Exudyn halves the first step to its minimum and stops
-    m = compile_scenario_3d(_scenario())
+    m = compile_scenario(_scenario())
     nt = m._settings.timeIntegration.newton
     nt.absoluteTolerance = nt.relativeTolerance = 1e-30
     with pytest.raises(vx.SolveError) as e:

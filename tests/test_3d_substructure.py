@@ -20,8 +20,7 @@ from vbi_exudyn.errors import SpecError
 from vbi_exudyn.hysteresis import Bilinear, Elastic
 from vbi_exudyn.hysteresis import base as hb
 from vbi_exudyn.hysteresis import biaxial as hbx
-from vbi_exudyn.specs.three_d_substructure import (Pier3DSpec, Support3DSpec, elastomeric_bearing_3d,
-                                                   fixed_bearing_3d, friction_bearing_3d, movable_bearing_3d)
+from vbi_exudyn.specs import PierSpec, SupportSpec, elastomeric_bearing, fixed_bearing, friction_bearing, movable_bearing
 from reference.rig_3d import run_test_rig
 
 G = 9.80665
@@ -46,10 +45,22 @@ LAW_X = _law("x", 0.7, 0.25)   # transverse bending (moment about x)
 LAW_Z = _law("z", 0.8, 0.20)   # longitudinal bending (moment about z)
 
 
+def _spatial_pier(**kw):
+    """The spatial PierSpec of these tests: rigid unless ``kind`` says otherwise, 16 elements when
+    flexible (the values the tests were measured with); EI and EA of a rigid pier only set reference
+    values (a rigid pier has no elastic column)."""
+    kw.setdefault("kind", "rigid")
+    kw.setdefault("elements", 16)
+    kw.setdefault("EI", 1.0e10)
+    kw.setdefault("EA", 1.0e11)
+    return PierSpec(**kw)
+
+
 def _pier(**kw):
-    kw.setdefault("hinge_x", LAW_X)
-    kw.setdefault("hinge_z", LAW_Z)
-    return Pier3DSpec(height=H, mass_per_length=M_COL, cap_mass=CAP, cap_inertia=J_CAP, **kw)
+    if "biaxial_hinge" not in kw:
+        kw.setdefault("hinge_transverse", LAW_X)
+        kw.setdefault("hinge", LAW_Z)
+    return _spatial_pier(height=H, mass_per_length=M_COL, cap_mass=CAP, cap_inertia=J_CAP, **kw)
 
 
 def _sdof(axis, law, ag, dt_rec, duration):
@@ -86,7 +97,7 @@ def el_centro():
 
 def _rig(ground_acc, dt_rec, pier=None, support=None, duration=DURATION, hinge_user_function="python"):
     return run_test_rig(piers={"P1": (pier or _pier(), 0.0)},
-                        bearings=[("B1", support or fixed_bearing_3d(), 0.0, 0.0, "P1", MD)],
+                        bearings=[("B1", support or fixed_bearing(), 0.0, 0.0, "P1", MD)],
                         ground_acc=ground_acc, dt_record=dt_rec, dt=DT, duration=duration,
                         hinge_user_function=hinge_user_function)
 
@@ -149,7 +160,7 @@ def test_takeda_hinge_in_3d_follows_the_numpy_law(el_centro):
 
     dt_rec, ag = el_centro
     law = Takeda(k0=LAW_X.k0, My=LAW_X.My, b=0.02)
-    r = _rig({"z": ag}, dt_rec, pier=_pier(hinge_x=law), duration=8.0)
+    r = _rig({"z": ag}, dt_rec, pier=_pier(hinge_transverse=law), duration=8.0)
     th, m = r.channels["pier/P1/hinge_transverse/rotation"], r.channels["pier/P1/hinge_transverse/moment"]
     dev = np.abs(m - hb.response(law, th)).max() / law.My
     print(f"Takeda: ductility {_hmeta(r, 'hinge_transverse')['ductility']:.2f}, max |M - M_ref| {dev:.1e} My")
@@ -186,7 +197,7 @@ def test_coupled_circular_hinge_45_degrees_is_the_1d_law_along_the_diagonal(el_c
     stays below 1e-3 of the peak (measured 2.9e-5; El Centro below 1e-5)."""
     dt_rec, ag = el_centro
     # an isotropic pier: equal cap inertia about x and z so both bending planes have the same SDOF
-    pier = Pier3DSpec(height=H, mass_per_length=M_COL, cap_mass=CAP, cap_inertia=(J_CAP[0], J_CAP[1], J_CAP[0]),
+    pier = _spatial_pier(height=H, mass_per_length=M_COL, cap_mass=CAP, cap_inertia=(J_CAP[0], J_CAP[1], J_CAP[0]),
                       biaxial_hinge=hbx.CircularBilinear(k0=LAW_X.k0, My=LAW_X.My, b=B))
     c45 = math.cos(math.pi / 4)
     r = _rig({"x": c45 * ag, "z": c45 * ag}, dt_rec, pier=pier)
@@ -251,7 +262,7 @@ def test_friction_block_bidirectional_vs_rigid_plastic_2d():
     ax = 2.0 * MU * G * np.sin(2 * np.pi * t) * ramp
     az = 1.5 * MU * G * np.sin(2 * np.pi * 0.7 * t + 0.5) * ramp
     k_stick = MU * M_BLOCK * G / STICK
-    r = run_test_rig(piers={}, bearings=[("F1", friction_bearing_3d(mu=MU, k_stick=k_stick), 0.0, 0.0, None, M_BLOCK)],
+    r = run_test_rig(piers={}, bearings=[("F1", friction_bearing(mu=MU, k_stick=k_stick), 0.0, 0.0, None, M_BLOCK)],
                      ground_acc={"x": ax, "z": az}, dt_record=dt_rec, dt=5e-4, duration=T, gravity=G, newmark=False)
     c = r.channels
     s = np.column_stack([c["bearing/F1/ux_rel"], c["bearing/F1/uz_rel"]])
@@ -295,7 +306,7 @@ def test_friction_block_with_vertical_excitation_uses_mu_n_of_t():
     az = 1.5 * MU * G * np.sin(2 * np.pi * 0.7 * t + 0.5) * ramp
     ay = 0.3 * G * np.sin(2 * np.pi * 1.7 * t) * ramp
     k_stick = MU * M_BLOCK * G / STICK
-    r = run_test_rig(piers={}, bearings=[("F1", friction_bearing_3d(mu=MU, k_stick=k_stick), 0.0, 0.0, None, M_BLOCK)],
+    r = run_test_rig(piers={}, bearings=[("F1", friction_bearing(mu=MU, k_stick=k_stick), 0.0, 0.0, None, M_BLOCK)],
                      ground_acc={"x": ax, "y": ay, "z": az}, dt_record=dt_rec, dt=5e-4, duration=T, gravity=G,
                      newmark=False)
     c = r.channels
@@ -379,8 +390,8 @@ def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
     rigid-body inertia about the base axes.
     Measured: agreement to 1e-12 relative (1.5442 / 1.9874 Hz; 0.9203 / 1.5732 / 2.9356 / 4.6351 Hz)."""
     kx, kz = 3.0e9, 5.0e9  # hinge stiffness about x (transverse), about z (longitudinal)
-    pier = _pier(hinge_x=Elastic(k=kx), hinge_z=Elastic(k=kz))
-    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[("B1", fixed_bearing_3d(), 0.0, 0.0, "P1", MD)],
+    pier = _pier(hinge_transverse=Elastic(k=kx), hinge=Elastic(k=kz))
+    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[("B1", fixed_bearing(), 0.0, 0.0, "P1", MD)],
                      ground_acc={}, dt_record=0.01, dt=0.01, duration=0.02, frequencies=True)
     f_long = math.sqrt(kz / (_j_base("z") + MD * H**2)) / (2 * math.pi)
     f_tran = math.sqrt(kx / (_j_base("x") + MD * H**2)) / (2 * math.pi)
@@ -392,7 +403,7 @@ def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
     # deck on an elastomeric bearing: 2 DOF (cap u = H theta, deck w) per direction
     kbx, kbz = 4.0e7, 9.0e6
     r = run_test_rig(piers={"P1": (pier, 0.0)},
-                     bearings=[("B1", elastomeric_bearing_3d(kx=kbx, kz=kbz), 0.0, 0.0, "P1", MD)],
+                     bearings=[("B1", elastomeric_bearing(kx=kbx, kz=kbz), 0.0, 0.0, "P1", MD)],
                      ground_acc={}, dt_record=0.01, dt=0.01, duration=0.02, frequencies=True)
     expected = []
     for k_h, J, kb in ((kz, _j_base("z"), kbx), (kx, _j_base("x"), kbz)):
@@ -404,8 +415,8 @@ def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
     np.testing.assert_allclose(r.frequencies[:4], sorted(expected), rtol=0.01)
     # yaw on the column's torsional stiffness: sqrt((GJ / H) / J_y) with the deck point mass on the axis
     GJ, tipl = 2.0e9, 800.0
-    pier = _pier(hinge_x=Elastic(k=kx), hinge_z=Elastic(k=kz), GJ=GJ, torsional_inertia_per_length=tipl)
-    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[("B1", fixed_bearing_3d(), 0.0, 0.0, "P1", MD)],
+    pier = _pier(hinge_transverse=Elastic(k=kx), hinge=Elastic(k=kz), GJ=GJ, torsional_inertia_per_length=tipl)
+    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[("B1", fixed_bearing(), 0.0, 0.0, "P1", MD)],
                      ground_acc={}, dt_record=0.01, dt=0.01, duration=0.02, frequencies=True)
     f_yaw = math.sqrt(GJ / H / (tipl * H + J_CAP[1])) / (2 * math.pi)
     print("yaw:", r.frequencies[:3], f_yaw)
@@ -413,8 +424,8 @@ def test_rigid_pier_frequencies_vs_sdof_and_elastomeric_two_dof():
     # two deck masses on eccentric fixed bearings at z = +-b on the cap: they rotate with the cap, adding
     # 2 M (H^2 + b^2) about x, 2 M H^2 about z and 2 M b^2 about the column axis
     b = 1.5
-    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[("L", fixed_bearing_3d(), 0.0, -b, "P1", MD / 2),
-                                                          ("R", fixed_bearing_3d(), 0.0, b, "P1", MD / 2)],
+    r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[("L", fixed_bearing(), 0.0, -b, "P1", MD / 2),
+                                                          ("R", fixed_bearing(), 0.0, b, "P1", MD / 2)],
                      ground_acc={}, dt_record=0.01, dt=0.01, duration=0.02, frequencies=True)
     f_tran_e = math.sqrt(kx / (_j_base("x") + MD * (H**2 + b**2))) / (2 * math.pi)
     f_yaw_e = math.sqrt(GJ / H / (tipl * H + J_CAP[1] + MD * b**2)) / (2 * math.pi)
@@ -431,7 +442,7 @@ def test_movable_bearing_free_direction_carries_nothing():
     for free in ("x", "xz"):
         seat = 0.02
         r = run_test_rig(piers={"P1": (_pier(), 0.0)},
-                         bearings=[("B1", movable_bearing_3d(free=free, seat_length=seat), 0.0, 0.0, "P1", MD)],
+                         bearings=[("B1", movable_bearing(mu=0.0, free=free, seat_length=seat), 0.0, 0.0, "P1", MD)],
                          ground_acc={"x": a, "z": a}, dt_record=0.01, dt=0.005, duration=1.9)
         c = r.channels
         # unseating: flagged from the first sample whose longitudinal relative displacement passes the seat
@@ -455,25 +466,27 @@ def test_movable_bearing_free_direction_carries_nothing():
 
 # ------------------------------------------------------------------------------------------------ bad input
 @pytest.mark.parametrize("make, field, value", [
-    (lambda: friction_bearing_3d(mu=-0.1, k_stick=1e9), "support.mu", -0.1),
-    (lambda: friction_bearing_3d(mu=0.0, k_stick=1e9), "support.mu", 0.0),
-    (lambda: friction_bearing_3d(mu=0.1, k_stick=0.0), "support.k_stick", 0.0),
-    (lambda: elastomeric_bearing_3d(kx=-1.0, kz=1e6), "support.kx", -1.0),
-    (lambda: elastomeric_bearing_3d(kx=1e6, kz=0.0), "support.kz", 0.0),
-    (lambda: Support3DSpec(kind="sliding"), "support.kind", "sliding"),
-    (lambda: movable_bearing_3d(free="y"), "support.free", "y"),
-    (lambda: Support3DSpec(ky=-5.0), "support.ky", -5.0),
-    (lambda: Pier3DSpec(height=0.0, mass_per_length=1.0), "pier.height", 0.0),
-    (lambda: Pier3DSpec(height=5.0, mass_per_length=1.0, kind="hollow"), "pier.kind", "hollow"),
-    (lambda: Pier3DSpec(height=5.0, mass_per_length=1.0, hinge_x="bilinear"), "pier.hinge_x", "bilinear"),
-    (lambda: Pier3DSpec(height=5.0, mass_per_length=1.0, cap_inertia=(1.0, -2.0, 1.0)), "pier.cap_inertia[y]", -2.0),
-    (lambda: Pier3DSpec(height=5.0, mass_per_length=1.0, damping_ratio=0.05), "pier.damping_ratio", 0.05),
-    (lambda: Pier3DSpec(height=5.0, mass_per_length=1.0, kind="flexible", EI_longitudinal=1e9, EI_transverse=1e9,
-                        EA=1e10), "pier.GJ", None),
+    (lambda: friction_bearing(mu=-0.1, k_stick=1e9), "support.mu", -0.1),
+    (lambda: friction_bearing(mu=0.0, k_stick=1e9), "support.mu", 0.0),
+    (lambda: friction_bearing(mu=0.1, k_stick=0.0), "support.k_stick", 0.0),
+    (lambda: elastomeric_bearing(kx=-1.0, kz=1e6), "support.kx", -1.0),
+    (lambda: elastomeric_bearing(kx=1e6, kz=0.0), "support.kz", 0.0),
+    (lambda: SupportSpec(kind="sliding"), "support.kind", "sliding"),
+    (lambda: movable_bearing(mu=0.0, free="y"), "support.free", "y"),
+    (lambda: SupportSpec(ky=-5.0), "support.ky", -5.0),
+    (lambda: _spatial_pier(height=0.0, mass_per_length=1.0), "pier.height", 0.0),
+    (lambda: _spatial_pier(height=5.0, mass_per_length=1.0, kind="hollow"), "pier.kind", "hollow"),
+    (lambda: _spatial_pier(height=5.0, mass_per_length=1.0, hinge_transverse="bilinear"), "pier.hinge_transverse", "bilinear"),
+    (lambda: _spatial_pier(height=5.0, mass_per_length=1.0, hinge=LAW_Z, cap_inertia=(1.0, -2.0, 1.0)),
+     "pier.cap_inertia[y]", -2.0),
+    (lambda: _spatial_pier(height=5.0, mass_per_length=1.0, hinge=LAW_Z, damping_ratio=0.05).check_spatial(),
+     "pier.damping_ratio", 0.05),
+    (lambda: _spatial_pier(height=5.0, mass_per_length=1.0, kind="flexible", EI=1e9, EI_transverse=1e9,
+                           EA=1e10).check_spatial(), "pier.GJ", None),
     (lambda: Bilinear(k0=1e9, My=0.0), "My", 0.0),
     (lambda: Bilinear(k0=1e9, My=-1e6), "My", -1e6),
     (lambda: hbx.CircularBilinear(k0=1e9, My=0.0), "My", 0.0),
-    (lambda: Pier3DSpec(height=5.0, mass_per_length=1.0, hinge_x=LAW_X,
+    (lambda: _spatial_pier(height=5.0, mass_per_length=1.0, hinge_transverse=LAW_X,
                         biaxial_hinge=hbx.CircularBilinear(k0=1e9, My=1e6)), "pier.biaxial_hinge", None),
 ])
 def test_bad_input_names_field_and_value(make, field, value):
@@ -527,16 +540,16 @@ def _fe_cantilever_spring_base(EI, m, L, M_tip, k_r, n=40):
 
 
 def _flexible(**kw):
-    return Pier3DSpec(height=H, mass_per_length=M_C, cap_mass=CAP, kind="flexible", EI_longitudinal=EI_L,
+    return _spatial_pier(height=H, mass_per_length=M_C, cap_mass=CAP, kind="flexible", EI=EI_L,
                       EI_transverse=EI_T, EA=EA_C, GJ=GJ_C, **kw)
 
 
 def test_flexible_pier_cantilever_frequencies():
     """(4) Flexible (ANCF beam, 16 elements) pier with a cap mass: fixed-base longitudinal and transverse
-    cantilever frequencies vs the closed-form tip-mass cantilever (EI_longitudinal for the mode moving the cap in
+    cantilever frequencies vs the closed-form tip-mass cantilever (EI for the mode moving the cap in
     x, EI_transverse for z), and with elastic base hinges (k about z, k about x) vs an independent Euler-Bernoulli
     FE model with a rotational base spring; within 1 %. Measured: fixed base +0.03 % / +0.00 %, hinged +0.02 % / +0.00 %."""
-    cases = [(_flexible(), None, None), (_flexible(hinge_x=Elastic(k=5e10), hinge_z=Elastic(k=2e10)), 5e10, 2e10)]
+    cases = [(_flexible(), None, None), (_flexible(hinge_transverse=Elastic(k=5e10), hinge=Elastic(k=2e10)), 5e10, 2e10)]
     for pier, k_x, k_z in cases:
         r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[], ground_acc={}, dt_record=0.01, dt=0.01,
                          duration=0.02, frequencies=True)
@@ -570,8 +583,8 @@ def test_flexible_pier_with_bilinear_hinges_vs_opensees_cantilever(el_centro, ax
     ag = ag[: int(dur / dt_rec) + 1]
     EI, EA = 1.43e10, 9.5e10
     law_z, law_x = Bilinear(k0=1.3e10, My=8.0e6, b=0.02), Bilinear(k0=2.0e10, My=1.2e7, b=0.02)
-    pier = Pier3DSpec(height=H, mass_per_length=9500.0, cap_mass=CAP, kind="flexible", EI_longitudinal=EI,
-                      EI_transverse=2 * EI, EA=EA, GJ=1e10, hinge_z=law_z, hinge_x=law_x, elements=n_el,
+    pier = _spatial_pier(height=H, mass_per_length=9500.0, cap_mass=CAP, kind="flexible", EI=EI,
+                      EI_transverse=2 * EI, EA=EA, GJ=1e10, hinge=law_z, hinge_transverse=law_x, elements=n_el,
                       damping_ratio=0.02)
     r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[], ground_acc={axis: ag}, dt_record=dt_rec, dt=DT,
                      duration=dur)
@@ -597,8 +610,8 @@ def test_flexible_pier_gravity_shortening_closed_form():
     """Static gravity stage of a flexible pier carrying a deck mass on a fixed bearing: the cap settles by the
     axial shortening (W_top H + m g H^2 / 2) / EA (closed form, no bending); the bearing carries the deck weight.
     Measured: agreement to 1e-7 relative (consistent nodal loads of the linear elements are exact at the nodes)."""
-    r = run_test_rig(piers={"P1": (_flexible(hinge_x=LAW_X, hinge_z=LAW_Z), 0.0)},
-                     bearings=[("B1", fixed_bearing_3d(), 0.0, 0.0, "P1", MD)], ground_acc={}, dt_record=0.01,
+    r = run_test_rig(piers={"P1": (_flexible(hinge_transverse=LAW_X, hinge=LAW_Z), 0.0)},
+                     bearings=[("B1", fixed_bearing(), 0.0, 0.0, "P1", MD)], ground_acc={}, dt_record=0.01,
                      dt=0.005, duration=0.01, gravity=G, rel_tol=1e-8)  # 1e-10 stagnates on the prestressed column
     uy = r.channels["pier/P1/top/uy"][0]
     expected = -((CAP + MD) * G * H + M_C * G * H**2 / 2) / EA_C
@@ -620,7 +633,7 @@ def test_flexible_pier_coupled_hinge_45_degrees_vs_opensees_cantilever(el_centro
     dur, n_el, EI, EA = 6.0, 8, 1.43e10, 9.5e10
     ag = ag[: int(dur / dt_rec) + 1]
     law = hbx.CircularBilinear(k0=1.3e10, My=8.0e6, b=0.02)
-    pier = Pier3DSpec(height=H, mass_per_length=9500.0, cap_mass=CAP, kind="flexible", EI_longitudinal=EI,
+    pier = _spatial_pier(height=H, mass_per_length=9500.0, cap_mass=CAP, kind="flexible", EI=EI,
                       EI_transverse=EI, EA=EA, GJ=1e10, biaxial_hinge=law, elements=n_el, damping_ratio=0.02)
     c45 = math.cos(math.pi / 4)
     r = run_test_rig(piers={"P1": (pier, 0.0)}, bearings=[], ground_acc={"x": c45 * ag, "z": c45 * ag},
@@ -695,7 +708,7 @@ def test_rigid_pier_with_friction_bearing_vs_opensees_two_dof(el_centro):
     dur, mu = 12.0, 0.05
     k_stick = mu * MD * G / 1e-4
     r = run_test_rig(piers={"P1": (_pier(), 0.0)},
-                     bearings=[("B1", friction_bearing_3d(mu=mu, k_stick=k_stick), 0.0, 0.0, "P1", MD)],
+                     bearings=[("B1", friction_bearing(mu=mu, k_stick=k_stick), 0.0, 0.0, "P1", MD)],
                      ground_acc={"x": ag[: int(dur / dt_rec) + 1]}, dt_record=dt_rec, dt=DT, duration=dur, gravity=G)
     m_p = _j_base("z") / H**2
     L_p = M_COL * H / 2.0 + CAP
@@ -725,17 +738,17 @@ def test_rigid_pier_el_centro_vs_opensees_sdof_extra(shared_records):
     assert abs(e_pk) < 0.01 and abs(e_res) < 0.01 and e_max < 0.01
 
 
-# ------------------------------------------------------------------------------------------------ through simulate_3d
-def _one_span_deck(L, mass):
+# ------------------------------------------------------------------------------------------------ through vx.simulate
+def _one_span_deck(L, mass, supports=None):
     """A short deck that moves as one block (stiff in every direction, no damping)."""
     import vbi_exudyn as vx
 
-    return vx.Deck3DSpec(spans=(L,), EI_vertical=1e11, EI_lateral=1e12, GJ=1e11, EA=1e12, mass_per_length=mass / L,
-                         torsional_inertia=mass / L, width=4.0, elements_per_span=4, damping_ratio=0.0,
-                         lanes=(vx.Lane(name="C", offset_z=0.0),))
+    return vx.DeckSpec(space="spatial", spans=(L,), EI=1e11, EI_lateral=1e12, GJ=1e11, EA=1e12,
+                       mass_per_length=mass / L, torsional_inertia=mass / L, width=4.0, elements_per_span=4,
+                       damping_ratio=0.0, lanes=(vx.Lane(name="C", offset_z=0.0),), supports=supports)
 
 
-def test_friction_block_through_simulate_3d():
+def test_friction_block_through_simulate():
     """(3) through the one engine: a 10 m, 50 t stiff deck on four circular friction bearings (two abutment
     lines, mu = 0.1, mu N / k_stick = 1e-6 m per bearing) under the bidirectional motion of the rig test is
     the rigid-plastic 2D Coulomb block: the deck's slip relative to the ground (deck/x=5/u{x,z}_rel) within
@@ -750,28 +763,26 @@ def test_friction_block_through_simulate_3d():
     ax = 2.0 * MU * G * np.sin(2 * np.pi * t) * ramp
     az = 1.5 * MU * G * np.sin(2 * np.pi * 0.7 * t + 0.5) * ramp
     W = mass * G
-    fb = friction_bearing_3d(mu=MU, k_stick=MU * W / 4 / STICK)
-    sub = vx.Substructure3D(lines=tuple(
-        vx.SupportLine3D(bearings=(vx.Bearing3D(name=f"{n}L", support=fb, z=-1.5), vx.Bearing3D(name=f"{n}R", support=fb, z=1.5)))
-        for n in ("A1", "A2")))
-    ex = vx.Excitation3D.uniform(longitudinal=GroundMotion(acc=ax, dt=dt_rec, name="x"),
-                                 transverse=GroundMotion(acc=az, dt=dt_rec, name="z"))
-    r = vx.simulate_3d(vx.Scenario3D(deck=_one_span_deck(L, mass), substructure=sub, excitation=ex, duration=T, dt=5e-4,
-                                     gravity=G))
+    # a line of two bearings: the line's k_stick is split between them (MU W / 4 / STICK each)
+    sup = tuple(friction_bearing(mu=MU, k_stick=2 * MU * W / 4 / STICK, name=n, bearing_offsets=(-1.5, 1.5))
+                for n in ("A1", "A2"))
+    ex = vx.Excitation.uniform(longitudinal=GroundMotion(acc=ax, dt=dt_rec, name="x"),
+                               transverse=GroundMotion(acc=az, dt=dt_rec, name="z"))
+    r = vx.simulate(vx.Scenario(deck=_one_span_deck(L, mass, sup), excitation=ex, duration=T, dt=5e-4, gravity=G))
     s = np.column_stack([r["deck/x=5/ux_rel"], r["deck/x=5/uz_rel"]])
     tt, s_ref = _rigid_plastic_block_2d(t, ax, az, MU, G, 2e-5)
     ref = np.column_stack([np.interp(r.time, tt, s_ref[:, 0]), np.interp(r.time, tt, s_ref[:, 1])])
     peak = np.abs(np.hypot(*s_ref.T)).max()
     dev = np.hypot(*(s - ref).T).max() / peak
     N = sum(r[f"bearing/{b}/normal_force"] for b in ("A1L", "A1R", "A2L", "A2R"))
-    print(f"[simulate_3d friction block] path deviation {dev:.2e} of the peak {peak:.4f} m; "
+    print(f"[spatial simulate friction block] path deviation {dev:.2e} of the peak {peak:.4f} m; "
           f"sum N / W - 1 in [{N.min() / W - 1:.1e}, {N.max() / W - 1:.1e}]")
     assert peak > 0.05 and dev < 0.02
     np.testing.assert_allclose(N, W, rtol=5e-9)
     assert r.meta["bearings"]["A1L"]["dissipated_energy"] > 0
 
 
-def test_rigid_pier_carrying_a_deck_through_simulate_3d_vs_opensees(el_centro):
+def test_rigid_pier_carrying_a_deck_through_simulate_vs_opensees(el_centro):
     """(1) through the one engine: the rigid pier of the rig tests (bilinear hinges, cap inertia) carries a
     20 m, 200 t deck on two fixed bearings; the other end rests on guided bearings (free in x) on an
     abutment; gravity on the pier, none on the deck; the record along x. The cap displacement equals the
@@ -784,16 +795,11 @@ def test_rigid_pier_carrying_a_deck_through_simulate_3d_vs_opensees(el_centro):
 
     dt_rec, ag = el_centro
     n = int(round(DURATION / dt_rec)) + 1
-    fx = fixed_bearing_3d()
-    mv = movable_bearing_3d(free="x")
-    sub = vx.Substructure3D(lines=(
-        vx.SupportLine3D(bearings=(vx.Bearing3D(name="P1L", support=fx, z=-1.0), vx.Bearing3D(name="P1R", support=fx, z=1.0)),
-                         pier=_pier(), name="P1"),
-        vx.SupportLine3D(bearings=(vx.Bearing3D(name="A1L", support=mv, z=-1.0), vx.Bearing3D(name="A1R", support=mv, z=1.0)))))
-    sc = vx.Scenario3D(deck=_one_span_deck(20.0, MD), substructure=sub, duration=DURATION, dt=DT, gravity=G,
-                       deck_self_weight=False,
-                       excitation=vx.Excitation3D.uniform(longitudinal=GroundMotion(acc=ag[:n], dt=dt_rec, name="x")))
-    r = vx.simulate_3d(sc)
+    sup = (fixed_bearing(name="P1", bearing_offsets=(-1.0, 1.0), pier=_pier(name="P1")),
+           movable_bearing(mu=0.0, free="x", name="A1", bearing_offsets=(-1.0, 1.0)))
+    sc = vx.Scenario(deck=_one_span_deck(20.0, MD, sup), duration=DURATION, dt=DT, gravity=G, deck_self_weight=False,
+                     excitation=vx.Excitation.uniform(longitudinal=GroundMotion(acc=ag[:n], dt=dt_rec, name="x")))
+    r = vx.simulate(sc)
     m_p = _j_base("z") / H**2
     L_p = M_COL * H / 2.0 + CAP
     k_pd = -(M_COL * H / 2.0 + CAP) * G / H
@@ -802,7 +808,7 @@ def test_rigid_pier_carrying_a_deck_through_simulate_3d_vs_opensees(el_centro):
     u = r["pier/P1/top/ux_rel"]
     e_pk, e_res, e_max = _compare(u, r.time, t_ref, u_cap)
     mu = r.meta["hinges"]["P1"]["ductility"]
-    print(f"[simulate_3d pier + deck] peak {np.abs(u).max():.6f} vs {np.abs(u_cap).max():.6f} m ({e_pk:+.2e}), "
+    print(f"[spatial simulate pier + deck] peak {np.abs(u).max():.6f} vs {np.abs(u_cap).max():.6f} m ({e_pk:+.2e}), "
           f"residual {e_res:+.2e}, max |du| {e_max:.2e} of the peak; ductility {mu:.2f}")
     assert np.abs(slip).max() < 1e-6  # the reference deck really sticks to the cap
     assert mu > 1.5 and abs(e_pk) < 0.01 and abs(e_res) < 0.01 and e_max < 0.01

@@ -11,7 +11,7 @@ from vbi_exudyn.records import GroundMotion
 
 G = 9.81
 L = 30.0
-DECK = dict(EI_vertical=1.0e11, EI_lateral=3.0e11, GJ=2.0e10, EA=1.0e11, mass_per_length=12000.0,
+DECK = dict(EI=1.0e11, EI_lateral=3.0e11, GJ=2.0e10, EA=1.0e11, mass_per_length=12000.0,
             torsional_inertia=1.0e5, width=10.0)
 E_LANE = 2.5
 
@@ -20,12 +20,12 @@ def _truck(name="t"):
     base = vx.half_car(name=name, body_mass=12000.0, pitch_inertia=4.0e4, a_front=2.2, a_rear=1.8,
                        k_suspension=(6.0e5, 9.0e5), c_suspension=(1.0e4, 1.5e4), unsprung_mass=(600.0, 1000.0),
                        k_tyre=(2.0e6, 3.5e6), c_tyre=(500.0, 800.0), k_longitudinal=1.0e6, c_longitudinal=1.0e4)
-    return vx.Vehicle3DSpec(base=base, track_width=2.0, cog_height=1.5, roll_inertia=1.2e4, yaw_inertia=4.5e4,
+    return base.replace(track_width=2.0, cog_height=1.5, roll_inertia=1.2e4, yaw_inertia=4.5e4,
                             k_lateral=5.0e5, c_lateral=5.0e3)
 
 
 def _deck(**kw):
-    return vx.Deck3DSpec(spans=(L,), lanes=(vx.Lane(name="L", offset_z=-E_LANE), vx.Lane(name="R", offset_z=E_LANE)),
+    return vx.DeckSpec(space="spatial", spans=(L,), lanes=(vx.Lane(name="L", offset_z=-E_LANE), vx.Lane(name="R", offset_z=E_LANE)),
                          **{**DECK, **kw})
 
 
@@ -36,7 +36,7 @@ def _axle_loads(v, pitch_compliance=True):
     road-level horizontal restraint, which moves the centre of mass by (h - r_w) psi towards the
     softer axle relative to the wheels (fixed point of the two-spring statics, numpy).
     """
-    b = v.base
+    b = v
     a_f, a_r = b.axles[0].x, -b.axles[1].x
     W = b.body_mass * G
     k = [1.0 / (1.0 / ax.k_suspension + 1.0 / ax.k_tyre) for ax in b.axles]
@@ -64,10 +64,10 @@ def test_static_wheel_loads_and_offset_lane_torsion():
     (measured 0.012 %; the plain lever rule differs by 0.31 %), midspan torsion vs the
     fork-supported torsion statics within 1 % (measured 0.004 %)."""
     v = _truck()
-    pl = vx.VehiclePlacement3D(vehicle=v, lane="R", position=17.2)
-    sc = vx.Scenario3D(deck=_deck(), vehicles=(pl,), duration=0.05, dt=1e-3, deck_self_weight=False,
-                       outputs=vx.Output3DSpec(deck_points=(15.0,)))
-    res = vx.simulate_3d(sc)
+    pl = vx.VehiclePlacement(vehicle=v, lane="R", position=17.2)
+    sc = vx.Scenario(deck=_deck(), vehicles=(pl,), duration=0.05, dt=1e-3, deck_self_weight=False,
+                       outputs=vx.OutputSpec(deck_points=(15.0,)))
+    res = vx.simulate(sc)
     ref = _axle_loads(v)
     wl = res.meta["static_wheel_loads"]["t"]
     for i in range(2):
@@ -86,8 +86,8 @@ def test_static_wheel_loads_and_offset_lane_torsion():
 def test_reverse_direction_swaps_left_and_right():
     """A truck travelling towards -x has its right wheels at smaller z."""
     v = _truck()
-    pl = vx.VehiclePlacement3D(vehicle=v, lane="L", position=12.8, direction=-1)
-    res = vx.simulate_3d(vx.Scenario3D(deck=_deck(), vehicles=(pl,), duration=0.01, dt=1e-3))
+    pl = vx.VehiclePlacement(vehicle=v, lane="L", position=12.8, direction=-1)
+    res = vx.simulate(vx.Scenario(deck=_deck(), vehicles=(pl,), duration=0.01, dt=1e-3))
     assert res["vehicle/t/axle1R/z"][0] < res["vehicle/t/axle1L/z"][0]
     assert abs(res["vehicle/t/axle1R/z"][0] - (-E_LANE - 1.0)) < 1e-3
 
@@ -99,11 +99,11 @@ def test_crossing_offset_lane_torsion_matches_statics():
     damper does not brake the truck (travel-speed compensation): body x follows the travel law."""
     v = _truck()
     speed = 2.0
-    pl = vx.VehiclePlacement3D(vehicle=v, lane="R", entry_time=0.25, speed=vx.SpeedProfile.constant(speed))
-    T = (L + v.base.wheelbase) / speed + 0.5
-    sc = vx.Scenario3D(deck=_deck(damping_ratio=0.02, elements_per_span=20), vehicles=(pl,), duration=T, dt=5e-3,
-                       deck_self_weight=False, outputs=vx.Output3DSpec(deck_points=(15.0,)))
-    res = vx.simulate_3d(sc)
+    pl = vx.VehiclePlacement(vehicle=v, lane="R", entry_time=0.25, speed=vx.SpeedProfile.constant(speed))
+    T = (L + v.wheelbase) / speed + 0.5
+    sc = vx.Scenario(deck=_deck(damping_ratio=0.02, elements_per_span=20), vehicles=(pl,), duration=T, dt=5e-3,
+                       deck_self_weight=False, outputs=vx.OutputSpec(deck_points=(15.0,)))
+    res = vx.simulate(sc)
     t = res.time
     loads = _axle_loads(v)
     x1 = res["vehicle/t/axle1R/x"]
@@ -117,7 +117,7 @@ def test_crossing_offset_lane_torsion_matches_statics():
     assert dev_hist < 0.03, f"history deviation {dev_hist:.2%} of the peak"
     assert t[-1] == pytest.approx(T)
     x_body = res["vehicle/t/body/x"]
-    x_law = x1 - v.base.axles[0].x
+    x_law = x1 - v.axles[0].x
     assert np.abs(x_body - x_law).max() < 0.01, np.abs(x_body - x_law).max()
 
 
@@ -127,19 +127,19 @@ def v_threshold():
 
 
 def _ramp_scenario(mu, j, a_stop):
-    deck = vx.Deck3DSpec(spans=(12.0,), EI_vertical=1e11, EI_lateral=1e11, GJ=1e11, EA=1e12, mass_per_length=1.0e4,
+    deck = vx.DeckSpec(space="spatial", spans=(12.0,), EI=1e11, EI_lateral=1e11, GJ=1e11, EA=1e12, mass_per_length=1.0e4,
                          torsional_inertia=1.0e5, width=8.0, lanes=(vx.Lane(name="C", offset_z=0.0, width=4.0),),
                          elements_per_span=4, damping_ratio=0.02)
     # stiff suspension / tyres: the closed form b / (2h) is that of a rigid vehicle
     base = vx.half_car(name="v", body_mass=1.0e4, pitch_inertia=3.0e4, a_front=2.0, a_rear=2.0,
                        k_suspension=(4e7, 4e7), c_suspension=(2e5, 2e5), unsprung_mass=(0.0, 0.0), k_tyre=(0, 0),
                        k_longitudinal=4e7, c_longitudinal=2e5, tyre_friction=mu)
-    v = vx.Vehicle3DSpec(base=base, track_width=2.0, cog_height=1.6, roll_inertia=1.0e4, yaw_inertia=3.5e4,
+    v = base.replace(track_width=2.0, cog_height=1.6, roll_inertia=1.0e4, yaw_inertia=3.5e4,
                          k_lateral=2e7, c_lateral=1e5)
     T = a_stop / j
     t = np.arange(0.0, T + 1.0, 0.01)
-    ex = vx.Excitation3D.uniform(transverse=GroundMotion(acc=j * t, dt=0.01, name="lateral ramp"))
-    sc = vx.Scenario3D(deck=deck, vehicles=(vx.VehiclePlacement3D(vehicle=v, lane="C", position=8.0),), duration=T,
+    ex = vx.Excitation.uniform(transverse=GroundMotion(acc=j * t, dt=0.01, name="lateral ramp"))
+    sc = vx.Scenario(deck=deck, vehicles=(vx.VehiclePlacement(vehicle=v, lane="C", position=8.0),), duration=T,
                        dt=2e-3, excitation=ex)
     return v, sc
 
@@ -153,7 +153,7 @@ def test_rollover_threshold():
     wheel slides gross (mu = 2)."""
     j = 1.0
     v, sc = _ramp_scenario(mu=2.0, j=j, a_stop=1.02 * G * v_threshold())
-    res = vx.simulate_3d(sc)
+    res = vx.simulate(sc)
     a_ref = G * v.rollover_threshold
     assert abs(v.rollover_threshold - 0.625) < 1e-12
     lo = res["vehicle/v/axle1R/lift_off"]
@@ -180,7 +180,7 @@ def test_sliding_before_rollover_at_mu_g(iterate):
     mu, j = 0.3, 1.0
     _, sc = _ramp_scenario(mu=mu, j=j, a_stop=1.1 * mu * G)
     sc = sc.replace(iterate_tyre_slip=iterate)
-    res = vx.simulate_3d(sc)
+    res = vx.simulate(sc)
     slip = np.array([res[f"vehicle/v/{w}/lateral_slip"] for w in WHEELS])
     all_slide = np.all(np.abs(np.diff(slip, axis=1)) > 1e-12, axis=0)
     assert all_slide.any(), "the vehicle never slid"
@@ -206,11 +206,11 @@ def test_rigid_vehicle_modes_vs_numpy_rigid_body_on_springs():
     base = vx.half_car(name="v", body_mass=12000.0, pitch_inertia=4.0e4, a_front=2.2, a_rear=1.8,
                        k_suspension=(6e5, 9e5), c_suspension=(0, 0), unsprung_mass=(0, 0), k_tyre=(0, 0),
                        k_longitudinal=1e6)
-    v = vx.Vehicle3DSpec(base=base, track_width=2.0, cog_height=1.5, roll_inertia=1.2e4, yaw_inertia=4.5e4, k_lateral=5e5)
-    d = vx.Deck3DSpec(spans=(12.0,), EI_vertical=1e13, EI_lateral=1e13, GJ=1e13, EA=1e13, mass_per_length=1e4,
+    v = base.replace(track_width=2.0, cog_height=1.5, roll_inertia=1.2e4, yaw_inertia=4.5e4, k_lateral=5e5)
+    d = vx.DeckSpec(space="spatial", spans=(12.0,), EI=1e13, EI_lateral=1e13, GJ=1e13, EA=1e13, mass_per_length=1e4,
                       torsional_inertia=1e5, width=8.0, lanes=(vx.Lane(name="C", offset_z=0.0, width=4.0),),
                       elements_per_span=4)
-    md = vx.compile_scenario_3d(vx.Scenario3D(deck=d, vehicles=(vx.VehiclePlacement3D(vehicle=v, lane="C", position=8.2),),
+    md = vx.compile_scenario(vx.Scenario(deck=d, vehicles=(vx.VehiclePlacement(vehicle=v, lane="C", position=8.2),),
                                               duration=0.01, dt=1e-3)).modes(8)
     f_model = np.sort([f for f, k in zip(md.frequencies, md.kinds) if k == "vehicle"])
 
@@ -248,7 +248,7 @@ def test_overturning_flagged_beyond_threshold():
     """Ramped on to 1.4 b/(2h): the vehicle lifts at the threshold (3 %) and then rolls past the
     static overturning angle atan(b / 2h); ``meta['vehicle_safety']`` flags it."""
     v, sc = _ramp_scenario(mu=2.0, j=1.0, a_stop=1.4 * G * v_threshold())
-    res = vx.simulate_3d(sc)
+    res = vx.simulate(sc)
     saf = res.meta["vehicle_safety"]["v"]
     assert saf["overturned"] and saf["max_abs_roll"] > saf["overturn_angle"]
     j = 1.0  # the ground acceleration is j t

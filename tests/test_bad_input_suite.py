@@ -383,20 +383,20 @@ cases("scenario", None)([
 def _scenario_3d(speed=16.7, entry_time=0.0, scale=1.0, duration=1.0):
     from vbi_exudyn.records import default_record
 
-    deck = vx.Deck3DSpec(spans=(30.0,), EI_vertical=1e11, EI_lateral=3e11, GJ=2e10, EA=1e11, mass_per_length=12000.0,
+    deck = vx.DeckSpec(space="spatial", spans=(30.0,), EI=1e11, EI_lateral=3e11, GJ=2e10, EA=1e11, mass_per_length=12000.0,
                          torsional_inertia=1e5, width=10.0, lanes=(vx.Lane(name="L1", offset_z=-2.5),))
-    truck = vx.Vehicle3DSpec(base=_truck("t"), track_width=2.0, cog_height=1.5, roll_inertia=1.2e4,
+    truck = _truck("t").replace(track_width=2.0, cog_height=1.5, roll_inertia=1.2e4,
                              yaw_inertia=4.5e4, k_lateral=5e5)
-    return vx.Scenario3D(deck=deck, duration=duration, dt=1e-3, vehicles=(vx.VehiclePlacement3D(
+    return vx.Scenario(deck=deck, duration=duration, dt=1e-3, vehicles=(vx.VehiclePlacement(
         vehicle=truck, lane="L1", entry_time=entry_time, speed=vx.SpeedProfile.constant(speed)),),
-        excitation=vx.Excitation3D.uniform(longitudinal=default_record("horizontal").scaled(scale)))
+        excitation=vx.Excitation.uniform(longitudinal=default_record("horizontal").scaled(scale)))
 
 
-cases("scenario3d", None)([
+cases("spatial", None)([
     ("speed-1000", lambda p: _scenario_3d(speed=1000.0), "vehicle[t].speed"),
-    ("record-x100", lambda p: _scenario_3d(scale=100.0), "excitation3d.groups[default].longitudinal.pga"),
-    ("allow-implausible-string", lambda p: vx.Scenario3D(deck=_scenario_3d().deck, allow_implausible=1),
-     "scenario3d.allow_implausible"),
+    ("record-x100", lambda p: _scenario_3d(scale=100.0), "excitation.groups[default].longitudinal.pga"),
+    ("allow-implausible-string", lambda p: vx.Scenario(deck=_scenario_3d().deck, allow_implausible=1),
+     "scenario.allow_implausible"),
 ])
 
 # ==================================================================================== warnings

@@ -26,6 +26,10 @@ def _load(path, name):
     return mod
 
 
+#: the spatial deck alone on axis supports with torsion forks (pinned at x = 0, rollers elsewhere)
+CORE_SUPPORTS = (vx.pinned(), vx.roller(), vx.roller(), vx.roller())
+
+
 def _tt():
     return _load(TT_PATH, "_schema_tt")
 
@@ -41,7 +45,7 @@ def _quick_3d(case="moving", duration=1.0):
 def run_3d():
     """The 3D reference viaduct (quick mesh) with 4 vehicles under the 3-component record, 1 s at 2 ms."""
     sc = _quick_3d()
-    return sc, vx.simulate_3d(sc)
+    return sc, vx.simulate(sc)
 
 
 @pytest.fixture(scope="module")
@@ -89,17 +93,17 @@ def test_spatial_channels_and_meta_follow_the_schema(run_3d):
               "vehicle/<v>/body/pitch_acc", "vehicle/<v>/<w>/wheel_uy"):
         assert p in seen, p
     assert not res.names("pier/*/hinge_x/*") and not res.names("pier/*/hinge_z/*")
-    for line in sc.substructure.lines:
+    for line in sc.deck.supports:
         if line.pier is None:
             continue
-        h = res.meta["hinges"][line.name]
+        h = res.meta["hinges"][line.pier.name]
         assert HINGE_KEYS <= set(h) and HINGE_KEYS <= set(h["transverse"])
-        for key, d, law in (("hinge", h, line.pier.hinge_z), ("hinge_transverse", h["transverse"], line.pier.hinge_x)):
-            th = res[f"pier/{line.name}/{key}/rotation"]
+        for key, d, law in (("hinge", h, line.pier.hinge), ("hinge_transverse", h["transverse"], line.pier.hinge_transverse)):
+            th = res[f"pier/{line.pier.name}/{key}/rotation"]
             # rotation ductility = max |theta| / theta_y of the law, from the recorded channel (every step)
             assert d["ductility"] == pytest.approx(np.abs(th).max() / law.theta_y, rel=1e-9)
-            assert d["residual_rotation"] == res[f"pier/{line.name}/{key}/plastic_rotation"][-1]
-            assert d["dissipated_energy"] == pytest.approx(res[f"pier/{line.name}/{key}/dissipated_energy"][-1], rel=1e-12)
+            assert d["residual_rotation"] == res[f"pier/{line.pier.name}/{key}/plastic_rotation"][-1]
+            assert d["dissipated_energy"] == pytest.approx(res[f"pier/{line.pier.name}/{key}/dissipated_energy"][-1], rel=1e-12)
     for b, d in res.meta["bearings"].items():
         assert d["displacement_max"] == pytest.approx(np.abs(res[f"bearing/{b}/ux_rel"]).max(), rel=1e-12)
         assert d["displacement_max_z"] == pytest.approx(np.abs(res[f"bearing/{b}/uz_rel"]).max(), rel=1e-12)
@@ -127,13 +131,13 @@ def test_spatial_body_uz_is_absolute():
     t = np.arange(0.0, 2.0, 0.005)
     acc = 2.0 * np.sin(2 * np.pi * 1.5 * t)
     rec = GroundMotion(acc=acc, dt=0.005, name="sine_z")
-    veh = vx.VehiclePlacement3D(vehicle=lib.make_vehicle_3d("two_axle_truck", "t"), lane="L1", entry_time=5.0,
+    veh = vx.VehiclePlacement(vehicle=lib.make_vehicle_3d("two_axle_truck", "t"), lane="L1", entry_time=5.0,
                                 speed=vx.SpeedProfile.constant(10.0))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        sc = vx.Scenario3D(deck=rv3.deck(elements_per_span=4), vehicles=(veh,), duration=0.6, dt=2e-3,
-                           excitation=vx.Excitation3D.uniform(transverse=rec))
-    res = vx.simulate_3d(sc)
+        sc = vx.Scenario(deck=rv3.deck(elements_per_span=4, supports=CORE_SUPPORTS), vehicles=(veh,), duration=0.6,
+                         dt=2e-3, excitation=vx.Excitation.uniform(transverse=rec))
+    res = vx.simulate(sc)
     gz = res[f"ground/{sc.ground_groups[0]}/uz"]
     uz, uz_rel = res["vehicle/t/body/uz"], res["vehicle/t/body/uz_rel"]
     assert np.abs(gz).max() > 1e-3
@@ -143,7 +147,8 @@ def test_spatial_body_uz_is_absolute():
 
 def test_spatial_modes_are_the_planar_modes_dataclass():
     rv3 = _load(os.path.join(ROOT, "models", "reference_viaduct_3d.py"), "_schema_rv3m")
-    m = vx.compile_scenario_3d(vx.Scenario3D(deck=rv3.deck(elements_per_span=4), duration=0.01, dt=0.005)).modes(4)
+    m = vx.compile_scenario(vx.Scenario(deck=rv3.deck(elements_per_span=4, supports=CORE_SUPPORTS), duration=0.01,
+                                        dt=0.005)).modes(4)
     assert isinstance(m, Modes) and len(m.frequencies) == 4 and len(m.kinds) == 4
     assert m.vectors.shape[1] == 4 and np.all(np.diff(m.frequencies) >= 0)
     assert m.of_kind(m.kinds[0])[0] == m.frequencies[0]
@@ -236,7 +241,7 @@ def test_run_grid_on_spatial_runs(tmp_path):
     table = run_grid(runs, ScriptFunction(os.path.abspath(__file__), "build_run", "_schema_test_build"),
                      vx.study.metrics.default_summarize, tmp_path, workers=2, progress=False)
     assert list(table["status"]) == ["ok", "ok"]
-    res = vx.simulate_3d(build_run(runs[1].params))
+    res = vx.simulate(build_run(runs[1].params))
     direct = bridge_metrics(res, runs[1].params)
     row = table.set_index("key").loc["s1.0"]
     for k, v in direct.items():

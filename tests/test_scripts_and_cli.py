@@ -101,7 +101,7 @@ def test_same_inputs_same_numbers():
 
 
 def test_cli_runs_a_3d_model_script(tmp_path, capsys):
-    """`vbi-exudyn run` hands a Scenario3D to the 3D engine; per-direction hinges are printed and the
+    """`vbi-exudyn run` hands a spatial Scenario to the spatial engine; per-direction hinges are printed and the
     stored results load back equal to the printed summary."""
     rc = cli_main(["run", "models/reference_viaduct_3d.py", "--quick", "--out", str(tmp_path)])
     out = capsys.readouterr().out

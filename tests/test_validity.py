@@ -144,7 +144,7 @@ def test_normal_runs_have_no_entries():
 
 
 def test_3d_run_carries_validity():
-    deck = vx.Deck3DSpec(spans=(20.0,), EI_vertical=1e10, EI_lateral=3e10, GJ=2e9, EA=1e10, mass_per_length=8000.0,
+    deck = vx.DeckSpec(space="spatial", spans=(20.0,), EI=1e10, EI_lateral=3e10, GJ=2e9, EA=1e10, mass_per_length=8000.0,
                          torsional_inertia=5e4, width=8.0, elements_per_span=4)
-    res = vx.simulate(vx.Scenario3D(deck=deck, duration=0.02, dt=1e-3))
+    res = vx.simulate(vx.Scenario(deck=deck, duration=0.02, dt=1e-3))
     assert res.meta["validity"] == [] and res.meta["valid"] is True

@@ -19,21 +19,16 @@ __version__ = "0.1.0"
 from .errors import RecordFormatError, SolveError, SpecError  # noqa: E402,F401  (light: no imports)
 
 #: the names of ``vbi_exudyn.specs.__all__`` (kept equal by tests/test_package_namespace.py)
-_SPECS = ("DeckSpec SupportSpec elastomeric_bearing fixed_bearing friction_bearing high_damping_rubber_bearing "
+_SPECS = ("DeckSpec Lane SupportSpec elastomeric_bearing fixed_bearing friction_bearing high_damping_rubber_bearing "
           "jra_seat_length lead_rubber_bearing movable_bearing pinned roller spring_support PierCapacity PierSpec "
           "Excitation GroundExcitation AxleSpec VehicleSpec sprung_mass quarter_car half_car three_axle_truck "
           "MovingForce PointMass SpeedProfile VehiclePlacement Scenario SolverSpec OutputSpec DampingSpec").split()
-_THREE_D = ("Deck3DSpec Excitation3D GroundMotion3D Lane Output3DSpec Scenario3D Transverse3D Vehicle3DSpec "
-            "VehiclePlacement3D Bearing3D SupportLine3D Substructure3D").split()
 
 #: public name -> module that defines it (imported on first access)
 _LAZY = {
     **{n: ".specs" for n in _SPECS},
-    **{n: ".specs.three_d" for n in _THREE_D},
     "Results": ".results",
-    "CompiledModel": ".engine.model", "compile_scenario": ".engine.model",
-    "CompiledModel3D": ".engine.three_d.model", "compile_scenario_3d": ".engine.three_d.model",
-    "simulate_3d": ".engine.three_d.model",
+    "CompiledModel": ".engine.model", "compile_scenario": ".engine.model", "simulate": ".engine.model",
     "RoughnessProfile": ".roughness", "iso8608_profile": ".roughness", "profile_from_file": ".roughness",
     # post-processing; the functions stay in their modules (vx.vehicle_safety.vehicle_safety,
     # vx.comfort.comfort) so that the package attributes keep naming the modules
@@ -49,21 +44,7 @@ _MODULES = {
     **{m: f".specs.{m}" for m in ("deck", "excitation", "pier", "scenario", "travel", "vehicles")},
 }
 
-__all__ = sorted(["SpecError", "RecordFormatError", "SolveError", "simulate", *_LAZY])
-
-
-def simulate(scenario):
-    """Compile ``scenario`` into a fresh system and run it: a :class:`Scenario` in 2D, a
-    :class:`Scenario3D` in 3D (:func:`simulate_3d`)."""
-    from .specs.three_d import Scenario3D
-
-    if isinstance(scenario, Scenario3D):
-        from .engine.three_d.model import simulate_3d
-
-        return simulate_3d(scenario)
-    from .engine.model import simulate as simulate_2d
-
-    return simulate_2d(scenario)
+__all__ = sorted(["SpecError", "RecordFormatError", "SolveError", *_LAZY])
 
 
 def __getattr__(name: str):

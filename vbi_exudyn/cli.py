@@ -183,13 +183,7 @@ class _Progress:
 
 
 def _simulate(scenario, progress):
-    """Compile and run (2D or 3D) with the progress callback."""
-    from .specs.three_d import Scenario3D
-
-    if isinstance(scenario, Scenario3D):
-        from .engine.three_d.model import compile_scenario_3d
-
-        return compile_scenario_3d(scenario).run(progress=progress)
+    """Compile and run (planar or spatial) with the progress callback."""
     from .engine.model import compile_scenario
 
     return compile_scenario(scenario).run(progress=progress)

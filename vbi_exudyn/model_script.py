@@ -93,7 +93,7 @@ def resolve_parameters(mod: ModuleType, overrides: Mapping[str, object], *, quic
 def build_from_script(path, overrides: Mapping[str, object] = {}, *, quick: bool = False):
     """Scenario and parameters of a model script; ``path=None`` is the built-in default.
 
-    Raises :class:`SpecError` when ``build`` returns anything but a ``Scenario`` / ``Scenario3D``.
+    Raises :class:`SpecError` when ``build`` returns anything but a ``Scenario``.
     """
     if path is None:
         from types import SimpleNamespace
@@ -114,9 +114,8 @@ def build_from_script(path, overrides: Mapping[str, object] = {}, *, quick: bool
         pass
     scenario = mod.build(**params)
     from .specs import Scenario
-    from .specs.three_d import Scenario3D
 
-    if not isinstance(scenario, (Scenario, Scenario3D)):
+    if not isinstance(scenario, Scenario):
         raise SpecError("model_script", str(path or "built-in default"),
-                        f"build() returned {type(scenario).__name__}, not a vbi_exudyn Scenario or Scenario3D")
+                        f"build() returned {type(scenario).__name__}, not a vbi_exudyn Scenario")
     return scenario, params

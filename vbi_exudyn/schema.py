@@ -1,5 +1,5 @@
 """The one result schema: channel and ``meta`` names, units and conventions of planar (2D,
-``simulate``) and spatial (3D, ``simulate_3d``) runs.
+``DeckSpec(space='planar')``) and spatial (3D, ``space='spatial'``) runs of ``simulate``.
 
 The planar names are the reference (2D results are unchanged by this schema); a spatial run uses
 the same name wherever the concept is the same, and adds spatial-only channels that a planar run
@@ -28,14 +28,15 @@ Displacements and accelerations
 Names
 -----
 * Piers: the **longitudinal-plane hinge** (moment about z, the 2D base hinge; spatial spec field
-  ``Pier3DSpec.hinge_z``) is ``pier/<p>/hinge/*`` in both dimensions. The spatial **transverse**
-  hinge (moment about x, spec field ``hinge_x``) is ``pier/<p>/hinge_transverse/*``.
+  ``PierSpec.hinge`` in both dimensions) is ``pier/<p>/hinge/*`` in both dimensions. The spatial
+  **transverse** hinge (moment about x, spec field ``PierSpec.hinge_transverse``) is
+  ``pier/<p>/hinge_transverse/*``.
 * Vehicles: a planar axle is ``axle<i>`` (one wheel line); a spatial axle has a left and a right
   wheel, ``axle<i>L`` / ``axle<i>R`` (driver's left / right), each with the planar axle channels
   (``contact_force``, ``lift_off``, ``x``, ``wheel_uy``, ``wheel_ay``; half the axle) and the
   spatial ``lateral_slip`` and ``z`` (absolute transverse position of the contact point). The sum
   of the L and R contact forces is the planar axle's.
-* Modes: ``compile_scenario(...).modes(n)`` and ``compile_scenario_3d(...).modes(n)`` both return
+* Modes: ``compile_scenario(...).modes(n)`` returns, in both dimensions,
   :class:`vbi_exudyn.engine.model.Modes` (``frequencies``, ``kinds``, ``shares``, ``vectors``).
 
 ``meta``

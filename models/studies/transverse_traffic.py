@@ -52,7 +52,7 @@ def _load(name):
     return mod
 
 
-def excitation(incidence_deg: float, pga_scale: float, record: str = "jra") -> vx.Excitation3D:
+def excitation(incidence_deg: float, pga_scale: float, record: str = "jra") -> vx.Excitation:
     pga_scale = vx.errors.check_positive("pga_scale", pga_scale)
     if record not in RECORDS:
         raise vx.SpecError("record", record, f"must be one of {RECORDS}")
@@ -72,27 +72,27 @@ def excitation(incidence_deg: float, pga_scale: float, record: str = "jra") -> v
         h = _husid(ns)
         t0 = max(0.0, round((float(np.interp(0.05, h / h[-1], ns.time)) - 1.0) / ns.dt) * ns.dt)
         ns, ew = ns.trimmed(t0, ns.duration), ew.trimmed(t0, ew.duration)
-        return vx.Excitation3D.uniform(longitudinal=ns, transverse=ew, incidence_deg=incidence_deg)
+        return vx.Excitation.uniform(longitudinal=ns, transverse=ew, incidence_deg=incidence_deg)
     h1 = default_record("horizontal").scaled(pga_scale)
     h2 = h1.delayed(2.5).trimmed(0.0, h1.duration).scaled(0.8)
-    return vx.Excitation3D.uniform(longitudinal=h1, transverse=h2, vertical=default_record("vertical").scaled(pga_scale),
+    return vx.Excitation.uniform(longitudinal=h1, transverse=h2, vertical=default_record("vertical").scaled(pga_scale),
                                    incidence_deg=incidence_deg)
 
 
 def build(*, case, duration, dt, elements_per_span, pier_elements, incidence_deg, pga_scale, speed_kmh, record="jra"):
-    """One case as a :class:`vbi_exudyn.Scenario3D`."""
+    """One case as a spatial :class:`vbi_exudyn.Scenario`."""
     if case not in CASES:
         raise vx.SpecError("case", case, f"must be one of {CASES}")
     rv3, lib = _load("reference_viaduct_3d"), _load("vehicle_library_3d")
     veh = ()
     if case == "moving":
         sp = vx.SpeedProfile.constant(speed_kmh / 3.6)
-        veh = tuple(vx.VehiclePlacement3D(vehicle=lib.make_vehicle_3d(kind, name), lane=lane, entry_time=t0,
+        veh = tuple(vx.VehiclePlacement(vehicle=lib.make_vehicle_3d(kind, name), lane=lane, entry_time=t0,
                                           direction=1 if lane == "L1" else -1, speed=sp)
                     for name, kind, lane, t0 in FLEET)
-    return vx.Scenario3D(deck=rv3.deck(elements_per_span=elements_per_span),
-                         substructure=rv3.substructure(pier_elements=pier_elements), vehicles=veh, duration=duration,
-                         dt=dt, excitation=excitation(incidence_deg, pga_scale, record), name=f"transverse_{case}")
+    return vx.Scenario(deck=rv3.deck(elements_per_span=elements_per_span, pier_elements=pier_elements), vehicles=veh,
+                       duration=duration, dt=dt, excitation=excitation(incidence_deg, pga_scale, record),
+                       name=f"transverse_{case}")
 
 
 def metrics(res: vx.Results) -> dict:

@@ -7,7 +7,7 @@ all piers and abutment seats; every bearing carries its own lumped deck mass at 
 bearing point. It uses only the substructure builder's documented interface
 (:func:`build_substructure_3d`, :meth:`BuiltSubstructure3D.bind`, ``after_static``,
 ``channels_at_step``, ``meta``), the engine's Exudyn adapter and the 3D modal solver;
-channel and meta names are those of ``simulate_3d`` (vbi_exudyn.schema), plus
+channel and meta names are those of a spatial ``vx.simulate`` (vbi_exudyn.schema), plus
 ``ground/rig/{ux,uy,uz,ax,ay,az}``.
 """
 from __future__ import annotations
@@ -23,7 +23,8 @@ from vbi_exudyn.engine.three_d.modal import modes
 from vbi_exudyn.engine.three_d.substructure import BearingSite, build_substructure_3d
 from vbi_exudyn.engine.three_d.substructure import _cm, _node  # the engine's own add helpers
 from vbi_exudyn.records.integration import evaluate, integrate
-from vbi_exudyn.specs.three_d_substructure import Pier3DSpec
+from vbi_exudyn.engine.three_d.bearing import bearing_law
+from vbi_exudyn.specs.pier import PierSpec
 
 
 @dataclass
@@ -52,7 +53,9 @@ def _rig_system(piers, bearings, gravity, deck_level, hinge_user_function="pytho
         mk = int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=dn)))
         if gravity > 0:
             mbs.AddLoad(eii.LoadForceVector(markerNumber=mk, loadVector=[0.0, -float(mass) * gravity, 0.0]))
-        sites.append(BearingSite(name=name, support=support, x=float(x), z=float(z), deck_marker=mk, pier=pier))
+        # a SupportSpec as one bearing of a spatial support line (its law as the one engine builds it)
+        law = bearing_law(support, 1, dead_load=float(mass) * gravity)
+        sites.append(BearingSite(name=name, support=law, x=float(x), z=float(z), deck_marker=mk, pier=pier))
     hooks = StepHooks()
     sub = build_substructure_3d(mbs, sites=sites, piers=piers, ground_node_of=lambda n: gnode,
                                 deck_level=deck_level, hooks=hooks, gravity=gravity,
@@ -60,7 +63,7 @@ def _rig_system(piers, bearings, gravity, deck_level, hinge_user_function="pytho
     return sc, mbs, hooks, sub, gnode, drives
 
 
-def run_test_rig(*, piers: Mapping[str, Tuple[Pier3DSpec, float]], bearings: Sequence[tuple], ground_acc: Mapping,
+def run_test_rig(*, piers: Mapping[str, Tuple[PierSpec, float]], bearings: Sequence[tuple], ground_acc: Mapping,
                  dt_record: float, dt: float, duration: float, gravity: float = 0.0, deck_level: float = 0.0,
                  newmark: bool = True, spectral_radius: float = 0.9, rel_tol: float = 1e-10,
                  frequencies: bool = False, hinge_user_function: str = "python") -> RigResult:
@@ -68,8 +71,8 @@ def run_test_rig(*, piers: Mapping[str, Tuple[Pier3DSpec, float]], bearings: Seq
 
     Parameters
     ----------
-    piers : mapping name -> (Pier3DSpec, x)
-    bearings : sequence of (name, Support3DSpec, x, z, pier name or None, deck mass [kg])
+    piers : mapping name -> (PierSpec, x)
+    bearings : sequence of (name, SupportSpec, x, z, pier name or None, deck mass [kg])
     ground_acc : mapping 'x' / 'y' / 'z' -> acceleration samples [m/s^2] at ``dt_record``
     dt, duration : float
         Step and end time [s].

@@ -184,7 +184,15 @@ class CompiledModel:
 
 
 def compile_scenario(scenario: Scenario) -> CompiledModel:
-    """Build a fresh Exudyn system for ``scenario`` and solve the static gravity stage."""
+    """Build a fresh Exudyn system for ``scenario`` and solve the static gravity stage.
+
+    One entry point for both dimensions: a spatial scenario (``scenario.space == 'spatial'``,
+    the deck's ``space``) is built by :mod:`vbi_exudyn.engine.three_d.model` (its compiled model
+    has the same ``run``, ``modes`` and ``channel_names``)."""
+    if getattr(scenario, "space", "planar") == "spatial":
+        from .three_d.model import compile_spatial
+
+        return compile_spatial(scenario)
     sc, mbs = new_system()
     moving = scenario.ground_displacement is not None or scenario.excitation is not None
     hooks = StepHooks()
@@ -897,5 +905,5 @@ def _pier_meta(model, t_arr, ch, hinge_meta) -> dict:
 
 
 def simulate(scenario: Scenario) -> Results:
-    """Compile ``scenario`` into a fresh system and run it."""
+    """Compile ``scenario`` into a fresh system and run it (planar or spatial)."""
     return compile_scenario(scenario).run()

@@ -1,4 +1,13 @@
-"""Deck and support specifications (SI units: m, N, kg)."""
+"""Deck, lane and support specifications (SI units: m, N, kg), planar and spatial.
+
+Axes: x along the deck from the first support, y up, z transverse (right-handed: +z is to the
+right looking along +x); the deck centreline is z = 0. Rotations follow the right-hand rule:
+roll about x, yaw about y, pitch about z. A vehicle's left/right are the driver's: travelling
+towards +x its right wheels are at larger z. The dimension of a model is the deck's ``space``
+(``'planar'``: the x-y plane only; ``'spatial'``: torsion, lateral bending, lanes); the
+spatial-only fields of every spec default to ``None`` / ``()`` / 0 and are an error in a planar
+model (:mod:`vbi_exudyn.specs._space`).
+"""
 from __future__ import annotations
 
 import math
@@ -6,6 +15,7 @@ from dataclasses import dataclass
 from typing import Optional, Tuple
 
 from ..errors import SpecError, check_count, check_nonnegative, check_positive
+from ._space import SPACES, reject_spatial, spatial_given
 
 SUPPORT_KINDS = ("pinned", "roller", "spring", "elastomeric", "friction", "lead_rubber", "high_damping_rubber")
 #: kinds whose horizontal force is a hysteresis law (vbi_exudyn.hysteresis) committed once per step
@@ -36,6 +46,14 @@ JRA_K1_OVER_K2 = 6.5
 LEAD_YIELD_STRESS = 10.0e6
 #: deck shapes: cambered for the dead load (the road is level under self weight) or straight
 CAMBER_KINDS = ("dead_load", "none")
+#: transverse (z) behaviour of a spatial support line: tied (shear key / guided bearing), free, or a spring-damper
+TRANSVERSE_KINDS = ("fixed", "free", "spring")
+#: free horizontal directions of a spatial movable bearing (:func:`movable_bearing` ``free=``)
+FREE_DIRECTIONS = ("x", "z", "xz")
+#: spatial-only fields of a SupportSpec
+SUPPORT_SPATIAL_FIELDS = ("transverse", "kz", "cz", "seat_width", "bearing_offsets")
+#: spatial-only fields of a DeckSpec
+DECK_SPATIAL_FIELDS = ("EI_lateral", "GJ", "torsional_inertia", "width", "lanes", "GA")
 
 
 @dataclass(frozen=True)
@@ -99,6 +117,29 @@ class SupportSpec:
         Ground-motion group the support (or its pier base) moves with.
     name : str, optional
         Name used in result channels (default ``s<index>``).
+
+    Spatial-only (``DeckSpec(space='spatial')``; an error in a planar model):
+
+    transverse : {'fixed', 'free', 'spring'}, optional
+        Transverse (z) behaviour of the line: ``'fixed'`` (shear key / guided bearing: z tied),
+        ``'free'`` (needs another line to restrain the deck) or ``'spring'`` (linear
+        spring-damper ``kz`` [N/m], ``cz`` [N s/m]). Default: ``'spring'`` for elastomeric
+        bearings (``kz``, ``cz`` default to ``kx``, ``cx``: laminated rubber shears alike in
+        both directions), ``'free'`` for friction bearings (they slide on a circular Coulomb
+        surface |V| <= mu N in x-z; ``'fixed'`` guides them in x), ``'fixed'`` otherwise.
+    kz, cz : float, optional
+        Transverse stiffness [N/m] and damping [N s/m] of the line (``transverse='spring'``,
+        elastomeric bearings).
+    seat_width : float, optional
+        Transverse seat [m]: a relative displacement beyond it is flagged as unseating.
+    bearing_offsets : tuple of float
+        z [m] of the line's bearings (within the deck width). Empty (default): the deck sits
+        on the line at its axis, with a torsion fork (core supports). Given (or a pier on the
+        line): one bearing per offset (the spatial substructure builder), the line's
+        stiffnesses (kx, kz, ky, k_stick) and dampings split equally between them, mu the
+        same; a pier line without offsets has one bearing at z = 0. Bearing channels are
+        ``bearing/<line>/...`` for one bearing, ``bearing/<line>L`` / ``<line>R`` for two (left
+        at z < 0, right at z > 0), ``bearing/<line>_<k>`` (k = 1 ... in the given order) otherwise.
     """
 
     kind: str = "pinned"
@@ -118,6 +159,11 @@ class SupportSpec:
     law: Optional[object] = None
     rubber_thickness: Optional[float] = None
     shear_strain_capacity: float = JRA_SHEAR_STRAIN_CAPACITY
+    transverse: Optional[str] = None
+    kz: Optional[float] = None
+    cz: Optional[float] = None
+    seat_width: Optional[float] = None
+    bearing_offsets: Tuple[float, ...] = ()
 
     def __post_init__(self):
         if self.kind not in SUPPORT_KINDS:
@@ -162,6 +208,70 @@ class SupportSpec:
                                 "leave its seat before the stopper engages")
         if self.pier is not None and not hasattr(self.pier, "height"):
             raise SpecError("support.pier", self.pier, "must be a PierSpec")
+        self._check_spatial_fields()
+
+    def _check_spatial_fields(self):
+        """Values of the spatial-only fields (whether they may be given at all is the deck's check)."""
+        if self.transverse is not None and self.transverse not in TRANSVERSE_KINDS:
+            raise SpecError("support.transverse", self.transverse, f"must be one of {TRANSVERSE_KINDS}")
+        for f in ("kz", "cz"):
+            if getattr(self, f) is not None:
+                check_nonnegative(f"support.{f}", getattr(self, f))
+        if self.kind == "elastomeric" and self.kz is not None and self.kz <= 0:
+            raise SpecError("support.kz", self.kz, "an elastomeric bearing needs a shear stiffness > 0")
+        if self.transverse == "spring" and not (self.kz or 0) > 0 and self.kind != "elastomeric":
+            raise SpecError("support.kz", self.kz, "a transverse spring needs kz > 0")
+        if self.kind == "friction" and self.transverse == "spring":
+            raise SpecError("support.transverse", self.transverse,
+                            "a friction bearing slides in x-z ('free') or is guided in x ('fixed')")
+        if self.seat_width is not None:
+            check_positive("support.seat_width", self.seat_width)
+        offs = self.bearing_offsets
+        offs = (offs,) if isinstance(offs, (int, float)) else tuple(offs)
+        zs = []
+        for k, z in enumerate(offs):
+            try:
+                zf = float(z)
+            except (TypeError, ValueError):
+                raise SpecError(f"support.bearing_offsets[{k}]", z, "must be a number [m]") from None
+            if not math.isfinite(zf):
+                raise SpecError(f"support.bearing_offsets[{k}]", z, "must be finite")
+            if zf in zs:
+                raise SpecError("support.bearing_offsets", offs, "two bearings at the same z")
+            zs.append(zf)
+        object.__setattr__(self, "bearing_offsets", tuple(zs))
+
+    # ------------------------------------------------------------------ spatial behaviour
+    @property
+    def transverse_kind(self) -> str:
+        """Resolved transverse (z) behaviour in a spatial model: 'fixed', 'free' or 'spring'."""
+        if self.transverse is not None:
+            return self.transverse
+        if self.kind == "elastomeric":
+            return "spring"
+        if self.kind == "friction":
+            return "free"
+        return "fixed"
+
+    @property
+    def transverse_spring(self) -> Tuple[float, float]:
+        """(kz [N/m], cz [N s/m]) of the whole line in a spatial model (0, 0 unless a spring)."""
+        if self.transverse_kind != "spring":
+            return 0.0, 0.0
+        kz = self.kz if self.kz is not None else self.kx
+        cz = self.cz if self.cz is not None else (self.cx if self.kind == "elastomeric" else 0.0)
+        return float(kz), float(cz)
+
+    def bearing_names(self, line: str) -> Tuple[str, ...]:
+        """Names of the line's bearings in a spatial substructure (see ``bearing_offsets``)."""
+        zs = self.bearing_offsets or (0.0,)
+        if len(zs) == 1:
+            return (line,)
+        if len(zs) == 2 and zs[0] < 0.0 < zs[1]:
+            return (f"{line}L", f"{line}R")
+        if len(zs) == 2 and zs[1] < 0.0 < zs[0]:
+            return (f"{line}R", f"{line}L")
+        return tuple(f"{line}_{k + 1}" for k in range(len(zs)))
 
 
 def jra_seat_length(span: float, *, relative_displacement: float = 0.0, ground_displacement: float = 0.0) -> float:
@@ -196,9 +306,9 @@ def roller(**kw) -> SupportSpec:
     return SupportSpec(kind="roller", **kw)
 
 
-def spring_support(*, ky: float, kx: float = 0.0, cx: float = 0.0, cy: float = 0.0) -> SupportSpec:
-    """Elastic support with spring-dampers in x and y [N/m, N s/m]."""
-    return SupportSpec(kind="spring", kx=kx, ky=ky, cx=cx, cy=cy)
+def spring_support(*, ky: float, kx: float = 0.0, cx: float = 0.0, cy: float = 0.0, **kw) -> SupportSpec:
+    """Elastic support with spring-dampers in x and y [N/m, N s/m] (``kw``: further SupportSpec fields)."""
+    return SupportSpec(kind="spring", kx=kx, ky=ky, cx=cx, cy=cy, **kw)
 
 
 def fixed_bearing(*, gap: Optional[float] = None, k_stopper: Optional[float] = None, **kw) -> SupportSpec:
@@ -213,7 +323,8 @@ def fixed_bearing(*, gap: Optional[float] = None, k_stopper: Optional[float] = N
 
 def movable_bearing(*, mu: float = MU_STEEL_MOVABLE, k_stick: float = 0.0,
                     stick_displacement: Optional[float] = None, movement_limit: Optional[float] = None,
-                    k_stopper: Optional[float] = None, gap: Optional[float] = None, **kw) -> SupportSpec:
+                    k_stopper: Optional[float] = None, gap: Optional[float] = None, free: Optional[str] = None,
+                    **kw) -> SupportSpec:
     """Steel movable bearing: y tied, x slides with Coulomb friction mu N(t).
 
     Parameters
@@ -229,6 +340,11 @@ def movable_bearing(*, mu: float = MU_STEEL_MOVABLE, k_stick: float = 0.0,
         (an alias of ``gap``).
     k_stopper : float, optional
         Stopper stiffness [N/m]; default: the deck's EA / length (see :class:`SupportSpec`).
+    free : {'x', 'z', 'xz'}, optional
+        Spatial only: the free horizontal direction(s); the other is tied (``transverse``
+        'fixed' / a pinned x). ``mu = 0``: a frictionless guided (``'x'``, ``'z'``) or free
+        (``'xz'``) bearing. ``mu > 0``: a sliding bearing guided in x (``'x'``) or sliding
+        on the circle |V| <= mu N in x-z (``'xz'``); ``'z'`` needs ``mu = 0``.
 
     The friction is the elastic-perfectly-plastic Coulomb law of the friction bearings
     (:func:`friction_bearing`, one return mapping), the slip force mu N from the last
@@ -239,6 +355,16 @@ def movable_bearing(*, mu: float = MU_STEEL_MOVABLE, k_stick: float = 0.0,
         raise SpecError("movable_bearing.movement_limit", movement_limit, "give movement_limit or gap, not both")
     gap = movement_limit if movement_limit is not None else gap
     mu = check_nonnegative("support.mu", mu)
+    if free is not None:
+        if free not in FREE_DIRECTIONS:
+            raise SpecError("support.free", free, f"must be one of {FREE_DIRECTIONS}")
+        if "transverse" in kw:
+            raise SpecError("movable_bearing.free", free, "give free or transverse, not both")
+        kw["transverse"] = "free" if "z" in free else "fixed"
+        if "x" not in free:
+            if mu > 0.0:
+                raise SpecError("movable_bearing.free", free, "a bearing free in z only is frictionless here: give mu=0")
+            return SupportSpec(kind="pinned", gap=gap, k_stopper=k_stopper, **kw)
     if mu == 0.0:
         return SupportSpec(kind="roller", gap=gap, k_stopper=k_stopper, **kw)
     if k_stick <= 0 and stick_displacement is None:
@@ -250,6 +376,8 @@ def movable_bearing(*, mu: float = MU_STEEL_MOVABLE, k_stick: float = 0.0,
 def elastomeric_bearing(*, kx: float, cx: float = 0.0, ky: float = 0.0, cy: float = 0.0, **kw) -> SupportSpec:
     """Elastomeric bearing: shear spring-damper in x; vertical rigid (ky = 0) or elastic.
 
+    Spatial: ``kz``, ``cz`` (default ``kx``, ``cx``) act transversely (``transverse='spring'``).
+
     Pass ``rubber_thickness`` to have its shear strain checked against
     ``shear_strain_capacity`` (JRA: 250 %) in ``Results.meta["bearings"]``.
     """
@@ -257,7 +385,13 @@ def elastomeric_bearing(*, kx: float, cx: float = 0.0, ky: float = 0.0, cy: floa
 
 
 def friction_bearing(*, mu: float, k_stick: float = 0.0, **kw) -> SupportSpec:
-    """Sliding bearing: Coulomb friction mu * N(t) with elastic stiffness k_stick before sliding."""
+    """Sliding bearing: Coulomb friction mu * N(t) with elastic stiffness k_stick before sliding.
+
+    Spatial: a circular Coulomb surface |V| <= mu N in x-z with a combined sliding direction,
+    elastic up to sliding with ``k_stick`` in every horizontal direction (``transverse='fixed'``
+    guides it in x). Bearings are bilateral in spatial: they hold in tension (the normal force
+    then reads negative and the slip resistance is 0) and never lift off.
+    """
     return SupportSpec(kind="friction", mu=mu, k_stick=k_stick, **kw)
 
 
@@ -396,8 +530,38 @@ def check_support_names(field: str, supports) -> Tuple[str, ...]:
 
 
 @dataclass(frozen=True)
+class Lane:
+    """A traffic lane on a spatial deck.
+
+    Parameters
+    ----------
+    name : str
+        Unique name (referenced by :attr:`VehiclePlacement.lane`).
+    offset_z : float
+        Lane centreline z [m] from the deck centreline (+ to the right looking along +x).
+    width : float
+        Lane width [m].
+    """
+
+    name: str
+    offset_z: float
+    width: float = 3.5
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name or "/" in self.name:
+            raise SpecError("lane.name", self.name, "must be a non-empty string without '/'")
+        try:
+            z = float(self.offset_z)
+        except (TypeError, ValueError):
+            raise SpecError(f"lane[{self.name}].offset_z", self.offset_z, "must be a number") from None
+        if not math.isfinite(z):
+            raise SpecError(f"lane[{self.name}].offset_z", self.offset_z, "must be finite")
+        check_positive(f"lane[{self.name}].width", self.width)
+
+
+@dataclass(frozen=True)
 class DeckSpec:
-    """Continuous multi-span 2D girder.
+    """Continuous multi-span girder, planar (2D) or spatial (3D).
 
     Parameters
     ----------
@@ -438,7 +602,34 @@ class DeckSpec:
         (without self weight the two are the same). Limits: the camber is the
         elastic dead-load deflection at t = 0; creep, shrinkage and temperature
         are not part of it, and vehicles or point masses parked at t = 0 are not
-        cambered for (their deflection is live load).
+        cambered for (their deflection is live load). Planar only: a spatial deck
+        is built straight.
+    space : {'planar', 'spatial'}
+        Dimension of the model. ``'planar'`` (default): Cable2D elements in the x-y
+        plane. ``'spatial'``: ANCF beam elements (Exudyn ObjectANCFBeam) with torsion
+        and lateral bending; their interpolation is linear, so 20 elements per span give
+        the first bending and torsion frequencies within 0.4 % (10: 1.3 %). ``EI`` is then
+        the vertical bending stiffness (about z).
+
+    Spatial-only (an error in a planar deck):
+
+    EI_lateral : float
+        Lateral bending stiffness (about y) [N m^2].
+    GJ : float
+        St Venant torsional stiffness [N m^2].
+    torsional_inertia : float
+        Mass moment of inertia about the deck axis per length [kg m].
+    width : float
+        Deck (carriageway) width [m]; lanes and bearings must lie within +-width/2.
+    lanes : tuple of Lane
+    GA : float, optional
+        Shear stiffness (vertical and lateral) [N]; ``None``: nearly shear-rigid (see
+        :attr:`shear_stiffness`).
+
+    Spatial supports: a line without a pier and without ``bearing_offsets`` holds the deck
+    at its axis with a torsion fork (both cross-section slopes tied); friction bearings need
+    ``bearing_offsets`` (or a pier). Lead-rubber / HDR bearings and stoppers (``gap``) are
+    planar only so far.
     """
 
     spans: Tuple[float, ...]
@@ -451,6 +642,13 @@ class DeckSpec:
     supports: Optional[Tuple[SupportSpec, ...]] = None
     name: str = "deck"
     camber: str = "dead_load"
+    space: str = "planar"
+    EI_lateral: Optional[float] = None
+    GJ: Optional[float] = None
+    torsional_inertia: Optional[float] = None
+    width: Optional[float] = None
+    lanes: Tuple[Lane, ...] = ()
+    GA: Optional[float] = None
 
     def __post_init__(self):
         spans = tuple(self.spans) if not isinstance(self.spans, (int, float)) else (self.spans,)
@@ -485,6 +683,86 @@ class DeckSpec:
         check_support_names("deck.supports.name", sup)
         if self.camber not in CAMBER_KINDS:
             raise SpecError("deck.camber", self.camber, f"must be one of {CAMBER_KINDS}")
+        if self.space not in SPACES:
+            raise SpecError("deck.space", self.space, f"must be one of {SPACES}")
+        object.__setattr__(self, "lanes", tuple(self.lanes))
+        if self.space == "planar":
+            reject_spatial("deck", self, DECK_SPATIAL_FIELDS)
+            for i, s in enumerate(sup):
+                reject_spatial(f"deck.supports[{i}]", s, SUPPORT_SPATIAL_FIELDS)
+                if s.pier is not None and hasattr(s.pier, "check_planar"):
+                    s.pier.check_planar(f"deck.supports[{i}].pier")
+        else:
+            self._check_spatial(sup)
+
+    # ------------------------------------------------------------------ spatial
+    def _check_spatial(self, sup):
+        for f in ("EI_lateral", "GJ", "torsional_inertia", "width"):
+            if getattr(self, f) is None:
+                raise SpecError(f"deck.{f}", None, "a spatial deck needs it")
+            check_positive(f"deck.{f}", getattr(self, f))
+        if self.GA is not None:
+            check_positive("deck.GA", self.GA)
+        names = []
+        for ln in self.lanes:
+            if not isinstance(ln, Lane):
+                raise SpecError("deck.lanes", ln, "must hold Lane items")
+            if abs(ln.offset_z) + 0.5 * ln.width > 0.5 * self.width * (1 + 1e-12):
+                raise SpecError(f"lane[{ln.name}].offset_z", ln.offset_z,
+                                f"lane [{ln.offset_z - ln.width / 2:g}, {ln.offset_z + ln.width / 2:g}] m lies outside "
+                                f"the deck width [-{self.width / 2:g}, {self.width / 2:g}] m")
+            if ln.name in names:
+                raise SpecError("lane.name", ln.name, "lane names must be unique")
+            names.append(ln.name)
+        sub = self.has_substructure
+        for i, s in enumerate(sup):
+            if s.kind in HYSTERETIC_KINDS or s.gap is not None:
+                raise SpecError(f"deck.supports[{i}].kind", s.kind if s.gap is None else f"gap={s.gap}",
+                                "lead-rubber / HDR bearings and stoppers are not built in a spatial model yet")
+            if s.kind == "friction" and not sub:
+                raise SpecError(f"deck.supports[{i}].kind", s.kind,
+                                "friction bearings in a spatial model need bearing_offsets (or a pier): they are "
+                                "built by the spatial substructure, not by the core deck supports")
+            for z in s.bearing_offsets:
+                if abs(z) > 0.5 * self.width:
+                    raise SpecError(f"deck.supports[{i}].bearing_offsets", z,
+                                    f"is outside the deck width +-{self.width / 2:g} m")
+            if s.pier is not None:
+                s.pier.check_spatial(f"deck.supports[{i}].pier")
+        if sub:
+            zs = [set(s.bearing_offsets or (0.0,)) for s in sup]
+            if not any(len(z) >= 2 for z in zs):
+                raise SpecError("deck.supports.bearing_offsets", [sorted(z) for z in zs],
+                                "no support line has two bearings at different z: nothing restrains the deck's torsion")
+            names = [b for i, s in enumerate(sup) for b in s.bearing_names(self.support_names[i])]
+            for n in names:
+                if names.count(n) > 1:
+                    raise SpecError("deck.supports.name", n, "bearing names must be unique")
+        elif all(s.transverse_kind == "free" for s in sup):
+            raise SpecError("deck.supports.transverse", [s.transverse_kind for s in sup],
+                            "nothing restrains the deck transversely")
+
+    @property
+    def has_substructure(self) -> bool:
+        """Spatial: whether the supports are built as bearings at offsets on piers / seats (any line
+        with a pier or ``bearing_offsets``) instead of the core axis supports with torsion forks."""
+        return any(s.pier is not None or s.bearing_offsets for s in self.supports)
+
+    @property
+    def shear_stiffness(self) -> float:
+        """Spatial: GA used by the elements [N]: the given one, or nearly shear-rigid (EI k1^2 / GA = 1e-3
+        for the first mode of the shortest span: a stiffer penalty makes the linear elements lock
+        laterally, measured +0.3 % at 1e-3, +0.4 % at 1e-5 of the first lateral frequency)."""
+        if self.GA is not None:
+            return float(self.GA)
+        return 1.0e3 * max(self.EI, self.EI_lateral) * (math.pi / min(self.spans)) ** 2
+
+    def lane(self, name: str) -> Lane:
+        """The lane called ``name`` (spatial)."""
+        for ln in self.lanes:
+            if ln.name == name:
+                return ln
+        raise SpecError("lane", name, f"no such lane on deck {self.name!r}; lanes: {[ln.name for ln in self.lanes]}")
 
     @property
     def support_names(self) -> Tuple[str, ...]:

@@ -1,4 +1,5 @@
-"""A scenario: deck, vehicles, excitation, duration and solver settings (SI units)."""
+"""A scenario: deck, vehicles, excitation, duration and solver settings (SI units), planar or spatial
+(the deck's ``space``)."""
 from __future__ import annotations
 
 import math
@@ -7,8 +8,10 @@ from typing import Callable, Optional, Tuple
 
 
 from ..errors import SpecError, check_nonnegative, check_positive
+from ._space import SPATIAL_ONLY, reject_spatial
 from .deck import DeckSpec
 from .travel import MovingForce, PointMass, VehiclePlacement, check_travel_plausibility
+from .vehicles import VEHICLE_SPATIAL_FIELDS
 
 CONTACT_MODES = ("unilateral", "bilateral")
 #: time steps per period of the stiffest tyre/suspension contact mode
@@ -130,6 +133,17 @@ class Scenario:
         environment variable ``VBI_EXUDYN_ALLOW_IMPLAUSIBLE=1``.  A vehicle that
         never reaches the deck within the run is only a
         :class:`~vbi_exudyn.errors.PlausibilityWarning`.
+    iterate_tyre_slip : bool
+        Spatial: True (default) repeats the step after a tyre slid, as in planar; False commits
+        the slip once per converged step (PostStep), so the tyre force may exceed mu N for one
+        step: about 1.7x faster while vehicles slide (3D benchmark), but body acceleration peaks
+        during sliding came out 2.6 % higher than with iterated steps (measured). Planar models
+        always iterate (False is an error there).
+
+    The dimension is the deck's (:attr:`space`). In a spatial model every placement needs a
+    ``lane`` of the deck that the vehicle (spatial fields given) fits in; moving forces, point
+    masses, roughness, ``ground_displacement``, ``damping`` and energy outputs are planar only
+    so far (the spatial compiler says so).
     """
 
     deck: DeckSpec
@@ -149,6 +163,7 @@ class Scenario:
     outputs: OutputSpec = field(default_factory=OutputSpec)
     name: str = "scenario"
     allow_implausible: bool = False
+    iterate_tyre_slip: bool = True
 
     def __post_init__(self):
         if not isinstance(self.allow_implausible, bool):
@@ -180,6 +195,16 @@ class Scenario:
         for p in veh:
             if not isinstance(p, VehiclePlacement):
                 raise SpecError("scenario.vehicles", p, "must hold VehiclePlacement items")
+        if not isinstance(self.iterate_tyre_slip, bool):
+            raise SpecError("scenario.iterate_tyre_slip", self.iterate_tyre_slip, "must be True or False")
+        if self.deck.space == "planar":
+            for p in veh:
+                reject_spatial(f"vehicle[{p.vehicle.name}]", p, ("lane", "lateral_offset"))
+                reject_spatial(f"vehicle[{p.vehicle.name}]", p.vehicle, VEHICLE_SPATIAL_FIELDS)
+            if not self.iterate_tyre_slip:
+                raise SpecError("scenario.iterate_tyre_slip", self.iterate_tyre_slip, SPATIAL_ONLY)
+        else:
+            self._check_spatial_vehicles(veh)
         pm = tuple(self.point_masses)
         object.__setattr__(self, "point_masses", pm)
         for m in pm:
@@ -217,8 +242,13 @@ class Scenario:
                 if s.ground not in self.excitation.groups:
                     raise SpecError(f"deck.supports[{i}].ground", s.ground,
                                     f"has no ground motion; groups: {sorted(self.excitation.groups)}")
+            if self.deck.space == "planar":
+                from .excitation import GROUND_SPATIAL_FIELDS
+
+                for k, g in self.excitation.groups.items():
+                    reject_spatial(f"excitation.groups[{k}]", g, GROUND_SPATIAL_FIELDS)
             for k, g in self.excitation.groups.items():
-                for comp, gm in (("longitudinal", g.longitudinal), ("vertical", g.vertical)):
+                for comp, gm in g.components:
                     if gm is not None and hasattr(gm, "check_plausible"):
                         gm.check_plausible(allow_implausible=self.allow_implausible or None,
                                            where=f"excitation.groups[{k}].{comp}")
@@ -240,6 +270,33 @@ class Scenario:
             raise SpecError("scenario.dt", self.dt,
                             f"is too large for the tyre contact: the stiffest contact mode needs dt <= {dt_max:.3g} s "
                             f"({STEPS_PER_CONTACT_PERIOD} steps per period)")
+
+    def _check_spatial_vehicles(self, veh) -> None:
+        """Spatial: every placement in an existing lane, every vehicle spatial and inside its lane."""
+        for p in veh:
+            v = p.vehicle
+            if p.lane is None:
+                raise SpecError(f"vehicle[{v.name}].lane", None, "a vehicle on a spatial deck needs a lane")
+            if not v.is_spatial:
+                raise SpecError(f"vehicle[{v.name}].track_width", None,
+                                "a spatial model needs the vehicle's track_width, cog_height, roll_inertia and "
+                                "yaw_inertia")
+            lane = self.deck.lane(p.lane)
+            if v.width > lane.width:
+                raise SpecError(f"vehicle[{v.name}].width", v.width, f"is wider than its lane {lane.name!r} ({lane.width:g} m)")
+            if abs(p.lateral_offset) + 0.5 * v.width > 0.5 * lane.width * (1 + 1e-12):
+                raise SpecError(f"vehicle[{v.name}].lateral_offset", p.lateral_offset,
+                                f"puts the vehicle ({v.width:g} m wide) outside lane {lane.name!r} ({lane.width:g} m)")
+
+    @property
+    def space(self) -> str:
+        """'planar' or 'spatial': the deck's :attr:`~vbi_exudyn.specs.deck.DeckSpec.space`."""
+        return self.deck.space
+
+    @property
+    def ground_groups(self) -> Tuple[str, ...]:
+        """Ground-motion group of every support line."""
+        return tuple(s.ground for s in self.deck.supports)
 
     def max_contact_time_step(self) -> float:
         """Largest dt [s] resolving the stiffest wheel/contact mode with enough steps."""

@@ -153,6 +153,11 @@ class VehiclePlacement:
     direction : {+1, -1}
         +1 travels towards +x (enters at x = 0), -1 towards -x (enters at x = L).
     speed : SpeedProfile
+    lane : str, optional
+        Spatial only (and required there): the :class:`~vbi_exudyn.specs.deck.Lane` the vehicle
+        drives in; its centreline runs on the lane centreline plus ``lateral_offset``.
+    lateral_offset : float
+        Spatial only: [m] from the lane centreline (+ towards +z).
     """
 
     vehicle: VehicleSpec
@@ -160,11 +165,21 @@ class VehiclePlacement:
     entry_time: Optional[float] = None
     direction: int = 1
     speed: SpeedProfile = SpeedProfile.constant(0.0)
+    lane: Optional[str] = None
+    lateral_offset: float = 0.0
 
     def __post_init__(self):
         if not isinstance(self.vehicle, VehicleSpec):
             raise SpecError("placement.vehicle", self.vehicle, "must be a VehicleSpec")
         _check_travel(self, f"vehicle[{self.vehicle.name}]")
+        if self.lane is not None and not isinstance(self.lane, str):
+            raise SpecError(f"vehicle[{self.vehicle.name}].lane", self.lane, "must be a lane name")
+        try:
+            off = float(self.lateral_offset)
+        except (TypeError, ValueError):
+            raise SpecError(f"vehicle[{self.vehicle.name}].lateral_offset", self.lateral_offset, "must be a number") from None
+        if not np.isfinite(off):
+            raise SpecError(f"vehicle[{self.vehicle.name}].lateral_offset", self.lateral_offset, "must be finite")
 
     def front_axle_x(self, t: np.ndarray, deck_length: float) -> Tuple[np.ndarray, np.ndarray]:
         """Global x [m] and x-velocity [m/s] of the front axle's contact point."""

@@ -4,13 +4,26 @@ Geometry convention: ``x`` of an axle is measured from the body's centre of
 mass, positive towards the front of the vehicle; axle 1 is the front axle.
 Longitudinal tyre forces act at the centre-of-mass height (no brake pitch
 moment in 2D).
+
+In a spatial model (``DeckSpec(space='spatial')``) the same vehicle has six rigid-body degrees
+of freedom (bounce, pitch, roll, yaw and the two horizontal translations) and each axle becomes a
+left and a right wheel carrying half of the axle's suspension, unsprung mass, tyre and
+longitudinal tyre values; the spatial-only fields (``track_width`` ...) give the rest.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
 from ..errors import SpecError, check_nonnegative, check_positive
+from ._space import spatial_given
+
+#: spatial-only fields of a VehicleSpec (the first four are required in a spatial model)
+VEHICLE_SPATIAL_FIELDS = ("track_width", "cog_height", "roll_inertia", "yaw_inertia", "k_lateral", "c_lateral",
+                          "tyre_friction", "width", "wheel_radius", "horizontal_force_height")
+#: defaults of the optional spatial-only vehicle fields (set when the vehicle is spatial)
+VEHICLE_SPATIAL_DEFAULTS = {"k_lateral": 2.0e5, "c_lateral": 0.0, "wheel_radius": 0.5, "horizontal_force_height": 0.0}
 
 
 @dataclass(frozen=True)
@@ -95,6 +108,31 @@ class VehicleSpec:
         required for two or more axles (the body then pitches).
     source : str
         Where the numbers come from.
+
+    Spatial-only (an error in a planar model; giving any of them makes the vehicle spatial, and
+    then ``track_width``, ``cog_height``, ``roll_inertia`` and ``yaw_inertia`` are required):
+
+    track_width : float
+        Distance between left and right tyre contact points [m] (b).
+    cog_height : float
+        Height of the sprung body's centre of mass above the tyre contact [m].
+    roll_inertia, yaw_inertia : float
+        Body moments of inertia about its centre of mass [kg m^2] (x and y axes).
+    k_lateral, c_lateral : float
+        Lateral tyre stiffness [N/m] (default 2e5) and damping [N s/m] (default 0) per wheel.
+    tyre_friction : float, optional
+        Tyre-road friction coefficient of the combined (longitudinal + lateral) tyre force per
+        wheel; default: the axle's ``tyre_friction``; ``None`` everywhere means no limit.
+    width : float, optional
+        Overall body width [m]; default ``track_width + 0.3``; must fit in the lane.
+    wheel_radius : float
+        Height of the wheel centres (unsprung masses) above the road [m] (default 0.5).
+    horizontal_force_height : float
+        Height above the road [m] at which the horizontal (longitudinal + lateral) tyre forces
+        enter the body: 0 (default) is the road surface (physical: lateral forces overturn the
+        vehicle, braking pitches it); ``cog_height`` reproduces the planar model, whose
+        longitudinal tyre forces act at the centre of mass (no pitch moment, and no roll moment
+        either).
     """
 
     name: str
@@ -102,6 +140,16 @@ class VehicleSpec:
     axles: Tuple[AxleSpec, ...]
     pitch_inertia: Optional[float] = None
     source: str = ""
+    track_width: Optional[float] = None
+    cog_height: Optional[float] = None
+    roll_inertia: Optional[float] = None
+    yaw_inertia: Optional[float] = None
+    k_lateral: Optional[float] = None
+    c_lateral: Optional[float] = None
+    tyre_friction: Optional[float] = None
+    width: Optional[float] = None
+    wheel_radius: Optional[float] = None
+    horizontal_force_height: Optional[float] = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name or "/" in self.name:
@@ -122,6 +170,61 @@ class VehicleSpec:
                 raise SpecError(f"vehicle[{self.name}].axles.x", xs, "the centre of mass must lie between the front and rear axle")
         elif xs[0] != 0.0:
             raise SpecError(f"vehicle[{self.name}].axles[0].x", xs[0], "a single-axle vehicle has its axle under the centre of mass (x = 0)")
+        if spatial_given(self, VEHICLE_SPATIAL_FIELDS):
+            self._check_spatial()
+
+    def _check_spatial(self):
+        nm = self.name
+        for f in ("track_width", "cog_height", "roll_inertia", "yaw_inertia"):
+            if getattr(self, f) is None:
+                raise SpecError(f"vehicle[{nm}].{f}", None,
+                                "a spatial vehicle needs track_width, cog_height, roll_inertia and yaw_inertia")
+        for f, v in VEHICLE_SPATIAL_DEFAULTS.items():
+            if getattr(self, f) is None:
+                object.__setattr__(self, f, v)
+        for f in ("track_width", "cog_height", "roll_inertia", "yaw_inertia", "k_lateral", "wheel_radius"):
+            check_positive(f"vehicle[{nm}].{f}", getattr(self, f))
+        check_nonnegative(f"vehicle[{nm}].c_lateral", self.c_lateral)
+        if self.tyre_friction is not None:
+            check_positive(f"vehicle[{nm}].tyre_friction", self.tyre_friction)
+        if self.width is None:
+            object.__setattr__(self, "width", float(self.track_width) + 0.3)
+        check_positive(f"vehicle[{nm}].width", self.width)
+        if self.width < self.track_width:
+            raise SpecError(f"vehicle[{nm}].width", self.width, f"is narrower than the track width {self.track_width} m")
+        check_nonnegative(f"vehicle[{nm}].horizontal_force_height", self.horizontal_force_height)
+        if self.cog_height <= self.wheel_radius * 0.5:
+            raise SpecError(f"vehicle[{nm}].cog_height", self.cog_height,
+                            f"must be well above the wheel centres ({self.wheel_radius} m)")
+
+    def replace(self, **changes) -> "VehicleSpec":
+        """A new vehicle with some fields changed (e.g. the spatial-only ones added to a library vehicle)."""
+        import dataclasses
+
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def is_spatial(self) -> bool:
+        """Whether the spatial-only fields are given (a vehicle for a spatial model)."""
+        return self.track_width is not None
+
+    @property
+    def total_cog_height(self) -> float:
+        """Spatial: centre-of-mass height of the whole vehicle (body + unsprung masses) above the road [m]."""
+        mu = sum(a.unsprung_mass for a in self.axles)
+        return float((self.body_mass * self.cog_height + mu * self.wheel_radius) / self.total_mass)
+
+    @property
+    def rollover_threshold(self) -> float:
+        """Spatial: static rollover threshold of the rigid vehicle, lateral acceleration / g = b / (2 h)."""
+        return float(self.track_width / (2.0 * self.total_cog_height))
+
+    def friction(self, axle_index: int) -> float:
+        """Spatial: tyre friction coefficient of an axle's wheels (inf: no limit)."""
+        if self.tyre_friction is not None:
+            return float(self.tyre_friction)
+        mu = self.axles[axle_index].tyre_friction
+        return float(mu) if mu is not None else math.inf
 
     @property
     def total_mass(self) -> float:

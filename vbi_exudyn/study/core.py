@@ -175,7 +175,7 @@ def _scalar(name: str, value):
 
 def execute_run(build, summarize, key: str, params: dict, channels: Optional[Sequence[str]]) -> dict:
     """Build, simulate and summarize one run (in a worker process); never raises for run errors."""
-    from .. import simulate  # dispatches Scenario (2D) and Scenario3D
+    from .. import simulate  # planar and spatial scenarios
 
     t0 = time.perf_counter()
     out = {"key": key, "status": "failed", "metrics": {}, "error": None, "payload": None, "pid": os.getpid()}

@@ -23,7 +23,7 @@ import numpy as np
 
 from .. import shape
 from .._exu import eii, exu
-from ...specs.three_d import Deck3DSpec
+from ...specs.deck import DeckSpec
 from .._exu import add_object as _add
 
 NODE_DOFS = 9
@@ -51,10 +51,10 @@ class BuiltDeck3D:
         return np.stack([e, e + 1], axis=1), shape.beam3d_weights(xi / self.element_length[e])
 
 
-def section(deck: Deck3DSpec) -> "exu.BeamSection":
+def section(deck: DeckSpec) -> "exu.BeamSection":
     sec = exu.BeamSection()
     GA = deck.shear_stiffness
-    K = np.diag([deck.EA, GA, GA, deck.GJ, deck.EI_lateral, deck.EI_vertical])
+    K = np.diag([deck.EA, GA, GA, deck.GJ, deck.EI_lateral, deck.EI])
     sec.stiffnessMatrix = K
     sec.dampingMatrix = deck.stiffness_damping_coefficient * K
     sec.inertia = np.diag([0.0, 0.5 * deck.torsional_inertia, 0.5 * deck.torsional_inertia])
@@ -62,7 +62,7 @@ def section(deck: Deck3DSpec) -> "exu.BeamSection":
     return sec
 
 
-def build_deck_3d(mbs, deck: Deck3DSpec, *, gravity: float, self_weight: bool) -> BuiltDeck3D:
+def build_deck_3d(mbs, deck: DeckSpec, *, gravity: float, self_weight: bool) -> BuiltDeck3D:
     xs = [0.0]
     support_nodes = [0]
     for span in deck.spans:
@@ -136,11 +136,11 @@ class CoreSupports:
     constraint: Dict[str, Dict[str, bool]]
 
 
-def build_core_supports(mbs, deck: Deck3DSpec, bd: BuiltDeck3D, grounds: Dict[str, Ground3D], fixed_node: int) -> CoreSupports:
+def build_core_supports(mbs, deck: DeckSpec, bd: BuiltDeck3D, grounds: Dict[str, Ground3D], fixed_node: int) -> CoreSupports:
     """Bearings on the deck axis at each support line (x, y, z per the specs) and a torsion fork."""
     fixed_c = [int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=fixed_node, coordinate=0)))]
     conns, cons, gl = {}, {}, []
-    for i, (s, tr, name) in enumerate(zip(deck.supports, deck.transverse, deck.support_names)):
+    for i, (s, name) in enumerate(zip(deck.supports, deck.support_names)):
         nd = bd.nodes[bd.support_nodes[i]]
         g = grounds[s.ground]
         gl.append(g)
@@ -158,11 +158,12 @@ def build_core_supports(mbs, deck: Deck3DSpec, bd: BuiltDeck3D, grounds: Dict[st
                                   stiffness=s.ky, damping=s.cy), False
         else:
             c["y"], k["y"] = _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[g.coord_markers[1], dm[1]]), True
-        if tr.kind == "fixed":
+        if s.transverse_kind == "fixed":
             c["z"], k["z"] = _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[g.coord_markers[2], dm[2]]), True
-        elif tr.kind == "spring":
+        elif s.transverse_kind == "spring":
+            kz, cz = s.transverse_spring
             c["z"], k["z"] = _add(mbs, eii.ObjectConnectorCoordinateSpringDamper, markerNumbers=[g.coord_markers[2], dm[2]],
-                                  stiffness=tr.kz, damping=tr.cz), False
+                                  stiffness=kz, damping=cz), False
         # torsion fork: the ground does not rotate, so both cross-section coordinates are tied to 0
         c["fork_y"] = _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_c[0], dm[RYZ]])
         c["fork_z"] = _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_c[0], dm[RZY]])

@@ -1,4 +1,5 @@
-"""Compile a Scenario3D into a fresh Exudyn system and run it (the 3D counterpart of engine/model.py)."""
+"""Compile a spatial Scenario (``DeckSpec(space='spatial')``) into a fresh Exudyn system and run it
+(reached through :func:`vbi_exudyn.engine.model.compile_scenario`, which dispatches on ``scenario.space``)."""
 from __future__ import annotations
 
 import time as _time
@@ -13,7 +14,7 @@ from ..output_grid import OutputGrid, solver_meta
 from ..recorder import Recorder
 from ...errors import SolveError, SpecError
 from ...results import Results
-from ...specs.three_d import Scenario3D
+from ...specs.scenario import Scenario
 from ..model import Modes
 from . import modal
 from .contact import ContactSet3D
@@ -29,7 +30,7 @@ _FORCE = exu.OutputVariableType.Force
 MIN_ABS_TOL = 1.0e-6
 
 
-def newton_abs_tol_3d(scenario: Scenario3D) -> float:
+def newton_abs_tol_3d(scenario: Scenario) -> float:
     """Newton's absolute tolerance [N] of a 3D run, scaled to the model's forces as in 2D
     (:func:`vbi_exudyn.engine.model.newton_tolerances`): ``max(solver.newton_abs_tol, MIN_ABS_TOL,
     ABS_TOL_PER_FORCE * F)`` with F = max(deck EA, weight of deck and vehicles, g = 9.81 m/s^2 when
@@ -51,10 +52,10 @@ def _fmt_x(x: float) -> str:
 
 
 @dataclass
-class CompiledModel3D:
+class CompiledSpatialModel:
     """A built 3D Exudyn system for one scenario; run it once with :meth:`run`."""
 
-    scenario: Scenario3D
+    scenario: Scenario
     _sc: object = field(repr=False)
     _mbs: object = field(repr=False)
     _deck: BuiltDeck3D = field(repr=False)
@@ -101,15 +102,27 @@ class CompiledModel3D:
     def run(self, *, progress=None) -> Results:
         """Integrate; ``progress``: optional callable ``progress(t)`` after every converged step."""
         if self._ran:
-            raise RuntimeError("a CompiledModel3D runs once; compile the scenario again for a new run")
+            raise RuntimeError("a CompiledSpatialModel runs once; compile the scenario again for a new run")
         self._ran = True
         return _run(self, progress=progress)
 
 
-def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
-    """Build a fresh Exudyn system for ``scenario`` and solve the static gravity stage."""
-    if not isinstance(scenario, Scenario3D):
-        raise SpecError("scenario", scenario, "must be a Scenario3D")
+#: Scenario features the spatial model does not build yet: (field, is it given?)
+_PLANAR_ONLY = (("moving_forces", lambda sc: bool(sc.moving_forces)), ("point_masses", lambda sc: bool(sc.point_masses)),
+                ("roughness", lambda sc: sc.roughness is not None),
+                ("ground_displacement", lambda sc: sc.ground_displacement is not None),
+                ("damping", lambda sc: sc.damping is not None), ("outputs.energy", lambda sc: sc.outputs.energy),
+                ("excitation.wave_speed", lambda sc: sc.excitation is not None and sc.excitation.wave_speed is not None))
+
+
+def compile_spatial(scenario: Scenario) -> CompiledSpatialModel:
+    """Build a fresh Exudyn system for the spatial ``scenario`` and solve the static gravity stage."""
+    if not isinstance(scenario, Scenario) or scenario.space != "spatial":
+        raise SpecError("scenario", scenario, "must be a Scenario with a spatial deck")
+    for f, given in _PLANAR_ONLY:
+        if given(scenario):
+            raise SpecError(f"scenario.{f}", getattr(scenario, f.split(".")[0]),
+                            "is not built in a spatial model yet (planar only)")
     sc, mbs = new_system()
     hooks = StepHooks()
     d = scenario.deck
@@ -120,7 +133,7 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
     grounds = {g: build_ground_3d(mbs, moving=moving, fixed_node=fixed) for g in group_names}
     sub = None
     supports = None
-    if scenario.substructure is not None:
+    if d.has_substructure:
         from .integration import build_substructure_for
         sub = build_substructure_for(mbs, scenario, deck, grounds, hooks)
     else:
@@ -149,7 +162,7 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
     # the run starts from the static equilibrium (zero accelerations); computing them would need the
     # singular mass matrix of the massless cross-section coordinates (Exudyn warns and uses zero)
     settings.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
-    model = CompiledModel3D(scenario=scenario, _sc=sc, _mbs=mbs, _deck=deck, _grounds=grounds, _supports=supports,
+    model = CompiledSpatialModel(scenario=scenario, _sc=sc, _mbs=mbs, _deck=deck, _grounds=grounds, _supports=supports,
                             _sub=sub, _vehicles=vehicles, _contacts=contacts, _hooks=hooks, _recorder=None,
                             _settings=settings, n_coordinates=n)
     _static_stage(model)
@@ -157,7 +170,7 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
     return model
 
 
-def _static_stage(model: CompiledModel3D) -> None:
+def _static_stage(model: CompiledSpatialModel) -> None:
     mbs = model._mbs
     n = model.n_coordinates
     sc = model.scenario
@@ -197,7 +210,7 @@ def _static_stage(model: CompiledModel3D) -> None:
     model._static_q = q
 
 
-def _ground_drivers(model: CompiledModel3D):
+def _ground_drivers(model: CompiledSpatialModel):
     sc = model.scenario
     ex = sc.excitation
     if ex is None:
@@ -206,12 +219,12 @@ def _ground_drivers(model: CompiledModel3D):
     out = []
     for name, g in model._grounds.items():
         grp = ex.groups[name]
-        tab = np.array(grp.displacement(grid)).T.copy()  # (n_grid, 3)
+        tab = np.array(grp.spatial_displacement(grid)).T.copy()  # (n_grid, 3)
         out.append((g, grp, tab))
     return out
 
 
-def _make_recorder(model: CompiledModel3D) -> Recorder:
+def _make_recorder(model: CompiledSpatialModel) -> Recorder:
     mbs = model._mbs
     sc = model.scenario
     n = model.n_coordinates
@@ -314,7 +327,7 @@ def _make_recorder(model: CompiledModel3D) -> Recorder:
     return rec
 
 
-def _run(model: CompiledModel3D, progress=None) -> Results:
+def _run(model: CompiledSpatialModel, progress=None) -> Results:
     sc = model.scenario
     mbs = model._mbs
     n = model.n_coordinates
@@ -335,7 +348,7 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
                 if abs(k * dt - t) <= 1e-9 * dt and k < len(tab):
                     u = tab[k]
                 else:
-                    u = [float(np.asarray(c)[0]) for c in grp.displacement(np.array([t]))]
+                    u = [float(np.asarray(c)[0]) for c in grp.spatial_displacement(np.array([t]))]
                 for c in range(3):
                     mbs_.SetObjectParameter(g.drives[c], "offset", float(u[c]))
 
@@ -422,7 +435,7 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
     return res
 
 
-def _row_labels(model: CompiledModel3D) -> list:
+def _row_labels(model: CompiledSpatialModel) -> list:
     """Name of the model item of every row of Exudyn's system (deck nodes, vehicles, grounds;
     piers and bearings of a substructure by the nodes they connect)."""
     from ..failure import row_labels
@@ -451,7 +464,7 @@ def _row_labels(model: CompiledModel3D) -> list:
     return row_labels(model._mbs, nodes, objects)
 
 
-def _vehicle_safety(model: CompiledModel3D, t, ch) -> dict:
+def _vehicle_safety(model: CompiledSpatialModel, t, ch) -> dict:
     """Per vehicle: peak |roll|, the static overturning angle atan(b / 2h) (the centre of mass over
     the outer contact line), whether it was passed, the first lift-off time and the peak lateral slip."""
     out = {}
@@ -470,7 +483,3 @@ def _vehicle_safety(model: CompiledModel3D, t, ch) -> dict:
                         "max_lateral_slip": float(max(np.abs(ch[f"{key}{w.label}/lateral_slip"]).max() for w in bv.wheels))}
     return out
 
-
-def simulate_3d(scenario: Scenario3D) -> Results:
-    """Compile ``scenario`` into a fresh 3D system and run it."""
-    return compile_scenario_3d(scenario).run()

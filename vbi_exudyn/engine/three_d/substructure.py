@@ -53,12 +53,13 @@ from ..hooks import StepHooks
 from ...errors import SpecError
 from ...hysteresis import biaxial as hbx
 from ..plasticity import yield_circle
-from ...specs.three_d_substructure import Pier3DSpec, Support3DSpec
+from ...specs.pier import PierSpec
+from .bearing import BearingLaw
 
 _OV = exu.OutputVariableType
 
 #: channel keys of the base hinges (:mod:`vbi_exudyn.schema`): moment about z (longitudinal bending, the 2D
-#: hinge; spec field ``hinge_z``) and about x (transverse bending; spec field ``hinge_x``)
+#: hinge; PierSpec field ``hinge``) and about x (transverse bending; ``hinge_transverse``)
 HINGE_KEYS = ("hinge", "hinge_transverse")
 
 __all__ = ["BearingSite", "build_substructure_3d", "BuiltSubstructure3D", "HINGE_KEYS"]
@@ -72,7 +73,7 @@ class BearingSite:
     ----------
     name : str
         Unique bearing name (channels ``bearing/<name>/...``).
-    support : Support3DSpec
+    support : BearingLaw
     x, z : float
         Plan position [m].
     deck_marker : int
@@ -83,7 +84,7 @@ class BearingSite:
     """
 
     name: str
-    support: Support3DSpec
+    support: BearingLaw
     x: float
     z: float
     deck_marker: int
@@ -111,7 +112,7 @@ def _cm(mbs, node, c):
 @dataclass
 class _Pier:
     name: str
-    spec: Pier3DSpec
+    spec: PierSpec
     x: float
     node: int                   # base node (rigid: the body's node)
     body: int                   # rigid body, or the top ANCF element (flexible)
@@ -508,7 +509,7 @@ class BuiltSubstructure3D:
 
 
 # ---------------------------------------------------------------------------- builders
-def _build_rigid_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int, fixed_marker: int,
+def _build_rigid_pier(mbs, name: str, p: PierSpec, x: float, ground_node: int, fixed_marker: int,
                       deck_level: float, gravity: float) -> Tuple[_Pier, list]:
     H = p.height
     node = _node(mbs, eii.NodeRigidBodyRxyz, referenceCoordinates=[float(x), float(deck_level - H), 0.0, 0.0, 0.0, 0.0])
@@ -535,7 +536,7 @@ def _build_rigid_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int,
     if p.biaxial_hinge is not None:
         pier.biaxial = _BiaxialHinge(mbs, p.biaxial_hinge, node)
     else:
-        for d, law, c in (("hinge_transverse", p.hinge_x, 3), ("hinge", p.hinge_z, 5)):
+        for d, law, c in (("hinge_transverse", p.hinge_transverse, 3), ("hinge", p.hinge, 5)):
             if law is None:
                 _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, nm[c]])
             else:
@@ -545,11 +546,11 @@ def _build_rigid_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int,
     return pier, hinge_rows
 
 
-def _column_section(p: Pier3DSpec) -> "exu.BeamSection":
+def _column_section(p: PierSpec) -> "exu.BeamSection":
     sec = exu.BeamSection()
     GA = p.shear_stiffness
     # ANCFBeam order (EA, GA_y, GA_z, GJ, EI_y, EI_z); local y = -x, local z = z: EI_y bends in the y-z plane
-    K = np.diag([p.EA, GA, GA, p.GJ, p.EI_transverse, p.EI_longitudinal])
+    K = np.diag([p.EA, GA, GA, p.GJ, p.EI_transverse, p.EI])
     sec.stiffnessMatrix = K
     sec.dampingMatrix = p.stiffness_damping_coefficient * K
     # inertia[0, 0] would act as rotary inertia of both bending planes; the torsional inertia is split
@@ -559,7 +560,7 @@ def _column_section(p: Pier3DSpec) -> "exu.BeamSection":
     return sec
 
 
-def _build_flexible_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int, fixed_marker: int,
+def _build_flexible_pier(mbs, name: str, p: PierSpec, x: float, ground_node: int, fixed_marker: int,
                          deck_level: float, gravity: float) -> Tuple[_Pier, list]:
     """ANCF beam column (NodePointSlope23: r, r_y, r_z with r_y = -e_x, r_z = e_z, axis e_y).
 
@@ -600,7 +601,7 @@ def _build_flexible_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: i
     if p.biaxial_hinge is not None:
         pier.biaxial = _BiaxialHinge(mbs, p.biaxial_hinge, base, n_coords=9, coords=(7, 4), sign=-1.0)
     else:
-        for d, law, c in (("hinge_transverse", p.hinge_x, 7), ("hinge", p.hinge_z, 4)):
+        for d, law, c in (("hinge_transverse", p.hinge_transverse, 7), ("hinge", p.hinge, 4)):
             if law is None:
                 _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, _cm(mbs, base, c)])
             else:
@@ -643,7 +644,7 @@ def _build_bearing(mbs, site: BearingSite, support_marker: int, friction_index: 
     return b
 
 
-def _friction_uf(sub_ref, j: int, s: Support3DSpec, ky: float, cy: float):
+def _friction_uf(sub_ref, j: int, s: BearingLaw, ky: float, cy: float):
     k = float(s.k_stick)
 
     def friction_force(mbs, t, itemNumber, u, v, stiffness, damping, offset):
@@ -656,7 +657,7 @@ def _friction_uf(sub_ref, j: int, s: Support3DSpec, ky: float, cy: float):
     return friction_force
 
 
-def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[str, Tuple[Pier3DSpec, float]],
+def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[str, Tuple[PierSpec, float]],
                           ground_node_of: Callable[[str], int], deck_level: float, hooks: StepHooks,
                           gravity: float, hinge_user_function: str = "python") -> BuiltSubstructure3D:
     """Build piers, pier caps, base hinges and bearing connectors in ``mbs`` (not yet assembled).
@@ -666,7 +667,7 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
     mbs : exudyn MainSystem
     sites : sequence of BearingSite
         Bearings with their deck markers (built by the deck builder).
-    piers : mapping name -> (Pier3DSpec, x)
+    piers : mapping name -> (PierSpec, x)
         Piers at plan position (x, z = 0); the cap is at ``deck_level``.
     ground_node_of : callable
         Site or pier name -> node index of its 3-coordinate ground node
@@ -689,8 +690,8 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
     for i, s in enumerate(sites):
         if not isinstance(s, BearingSite):
             raise SpecError(f"sites[{i}]", s, "must be a BearingSite")
-        if not isinstance(s.support, Support3DSpec):
-            raise SpecError(f"sites[{i}].support", s.support, "must be a Support3DSpec")
+        if not isinstance(s.support, BearingLaw):
+            raise SpecError(f"sites[{i}].support", s.support, "must be a BearingLaw")
         if names.count(s.name) > 1 or "/" in s.name or not s.name:
             raise SpecError(f"sites[{i}].name", s.name, "bearing names must be unique, non-empty and contain no '/'")
         if s.pier is not None and s.pier not in piers:
@@ -698,8 +699,8 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
     for pn, val in piers.items():
         if "/" in pn or not pn:
             raise SpecError("piers", pn, "pier names must be non-empty and contain no '/'")
-        if not (isinstance(val, tuple) and len(val) == 2 and isinstance(val[0], Pier3DSpec)):
-            raise SpecError(f"piers[{pn}]", val, "must be a (Pier3DSpec, x) pair")
+        if not (isinstance(val, tuple) and len(val) == 2 and isinstance(val[0], PierSpec)):
+            raise SpecError(f"piers[{pn}]", val, "must be a (PierSpec, x) pair")
     fixed = _node(mbs, eii.NodePointGround, referenceCoordinates=[0.0, 0.0, 0.0])
     fixed_marker = _cm(mbs, fixed, 0)
     built: Dict[str, _Pier] = {}

@@ -20,7 +20,7 @@ from typing import List
 import numpy as np
 
 from .._exu import eii
-from ...specs.three_d import VehiclePlacement3D
+from ...specs.travel import VehiclePlacement
 from .._exu import add_object as _add
 
 #: [Hz] of the horizontal body-wheel link (wheel mass on the link stiffness), damped at LINK_DAMPING
@@ -47,7 +47,7 @@ class Wheel3D:
 
 @dataclass
 class BuiltVehicle3D:
-    placement: VehiclePlacement3D
+    placement: VehiclePlacement
     body_node: int
     body: int
     z_lane: float
@@ -59,15 +59,15 @@ class BuiltVehicle3D:
         return self.placement.vehicle.name
 
 
-def axle_offsets(p: VehiclePlacement3D) -> np.ndarray:
-    v = p.vehicle.base
+def axle_offsets(p: VehiclePlacement) -> np.ndarray:
+    v = p.vehicle
     return np.array([-p.direction * (v.axles[0].x - a.x) for a in v.axles])
 
 
-def build_vehicle_3d(mbs, p: VehiclePlacement3D, *, z_lane: float, x_front0: float, vx0: float,
+def build_vehicle_3d(mbs, p: VehiclePlacement, *, z_lane: float, x_front0: float, vx0: float,
                      gravity: float) -> BuiltVehicle3D:
     v3 = p.vehicle
-    v = v3.base
+    v = v3
     h = float(v3.cog_height)
     rw = float(v3.wheel_radius)
     hf = float(v3.horizontal_force_height)

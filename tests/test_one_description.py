@@ -138,6 +138,9 @@ def test_planar_only_features_are_refused_by_the_spatial_compiler():
                      moving_forces=(vx.MovingForce(name="f", force=1e4, position=5.0),))
     err = _field(lambda: vx.compile_scenario(sc))
     assert err.field == "scenario.moving_forces" and "spatial" in str(err)
+    err = _field(lambda: vx.compile_scenario(vx.Scenario(deck=_deck("spatial"), duration=0.01, dt=0.005,
+                                                         outputs=vx.OutputSpec(energy=True))))
+    assert err.field == "scenario.outputs.energy" and err.value is True
 
 
 # ------------------------------------------------------------------ defaults and the public API

@@ -121,8 +121,10 @@ def compile_spatial(scenario: Scenario) -> CompiledSpatialModel:
         raise SpecError("scenario", scenario, "must be a Scenario with a spatial deck")
     for f, given in _PLANAR_ONLY:
         if given(scenario):
-            raise SpecError(f"scenario.{f}", getattr(scenario, f.split(".")[0]),
-                            "is not built in a spatial model yet (planar only)")
+            value = scenario
+            for part in f.split("."):
+                value = getattr(value, part)
+            raise SpecError(f"scenario.{f}", value, "is not built in a spatial model yet (planar only)")
     sc, mbs = new_system()
     hooks = StepHooks()
     d = scenario.deck

@@ -79,6 +79,7 @@ def _field(fn):
     ("excitation.incidence_deg", lambda: vx.Scenario(deck=_deck(), duration=1.0,
                                                      excitation=vx.Excitation.uniform(longitudinal=_gm(), incidence_deg=30.0)),
      "excitation.groups[default].incidence_deg", 30.0),
+    ("vehicle.tyre_friction", lambda: _truck(tyre_friction=0.5), "vehicle[t].tyre_friction", 0.5),
     ("scenario.iterate_tyre_slip", lambda: vx.Scenario(deck=_deck(), iterate_tyre_slip=False),
      "scenario.iterate_tyre_slip", False),
 ])

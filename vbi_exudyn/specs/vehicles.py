@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from typing import Optional, Tuple
 
 from ..errors import SpecError, check_nonnegative, check_positive
-from ._space import spatial_given
+from ._space import SPATIAL_ONLY, spatial_given
 
 #: spatial-only fields of a VehicleSpec (the first four are required in a spatial model)
 VEHICLE_SPATIAL_FIELDS = ("track_width", "cog_height", "roll_inertia", "yaw_inertia", "k_lateral", "c_lateral",
@@ -175,6 +175,11 @@ class VehicleSpec:
 
     def _check_spatial(self):
         nm = self.name
+        if self.track_width is None:  # e.g. a planar user giving the combined tyre_friction
+            f = spatial_given(self, VEHICLE_SPATIAL_FIELDS)[0]
+            raise SpecError(f"vehicle[{nm}].{f}", getattr(self, f),
+                            f"{SPATIAL_ONLY} (a spatial vehicle also needs track_width, cog_height, roll_inertia and "
+                            "yaw_inertia)")
         for f in ("track_width", "cog_height", "roll_inertia", "yaw_inertia"):
             if getattr(self, f) is None:
                 raise SpecError(f"vehicle[{nm}].{f}", None,

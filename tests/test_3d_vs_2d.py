@@ -1,5 +1,7 @@
 """The 3D model under longitudinal + vertical excitation reproduces the 2D model of the same bridge
 and vehicles (centreline lane, 2D-compatible tyre force height) within 2 % in every peak."""
+import dataclasses
+
 import numpy as np
 
 import vbi_exudyn as vx
@@ -25,15 +27,14 @@ def test_3d_reproduces_2d_peaks_under_longitudinal_and_vertical_excitation():
     T, dt = 4.0, 2e-3
     sp = vx.SpeedProfile.constant(60 / 3.6)
     d2 = vx.DeckSpec(spans=SPANS, EI=E * I, EA=E * A, mass_per_length=M, damping_ratio=0.02, elements_per_span=10)
-    d3 = vx.DeckSpec(space="spatial", spans=SPANS, EI=E * I, EI_lateral=5 * E, GJ=8e10, EA=E * A, mass_per_length=M,
-                       torsional_inertia=1.2e5, width=12.0, lanes=(vx.Lane(name="C", offset_z=0.0),), damping_ratio=0.02,
-                       elements_per_span=20)
     v2 = tuple(vx.VehiclePlacement(vehicle=vx.half_car(name=f"t{i}", **TRUCK), entry_time=0.2 + 1.5 * i, speed=sp)
                for i in range(2))
-    v3 = tuple(vx.VehiclePlacement(vehicle=vx.half_car(name=f"t{i}", **TRUCK).replace(track_width=2.0,
-                                                              cog_height=1.0, roll_inertia=1.2e4, yaw_inertia=4.5e4,
-                                                              k_lateral=5e5, c_lateral=5e3, horizontal_force_height=1.0),
-                                     lane="C", entry_time=0.2 + 1.5 * i, speed=sp) for i in range(2))
+    # the spatial model is the planar description plus its spatial-only fields (issue 12: one description)
+    d3 = dataclasses.replace(d2, space="spatial", elements_per_span=20, EI_lateral=5 * E, GJ=8e10, torsional_inertia=1.2e5,
+                             width=12.0, lanes=(vx.Lane(name="C", offset_z=0.0),))
+    v3 = tuple(dataclasses.replace(p, lane="C", vehicle=p.vehicle.replace(
+        track_width=2.0, cog_height=1.0, roll_inertia=1.2e4, yaw_inertia=4.5e4, k_lateral=5e5, c_lateral=5e3,
+        horizontal_force_height=1.0)) for p in v2)
     r2 = vx.simulate(vx.Scenario(deck=d2, vehicles=v2, duration=T, dt=dt,
                                  excitation=vx.Excitation.uniform(longitudinal=gh, vertical=gv)))
     r3 = vx.simulate(vx.Scenario(deck=d3, vehicles=v3, duration=T, dt=dt,

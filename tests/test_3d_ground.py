@@ -21,8 +21,13 @@ def _burst(f, amp, T=3.0, dt=0.005, name="burst"):
 
 
 def test_incidence_rotates_the_horizontal_components():
-    """u_x = H1 cos(th) - H2 sin(th), u_z = H1 sin(th) + H2 cos(th) on the ground node, exactly
-    (1e-12 m); the vertical component goes to y."""
+    """u_x = H1 cos(th) - H2 sin(th), u_z = H1 sin(th) + H2 cos(th) on the ground node; the vertical
+    component goes to y. The ground driver (engine/ground_motion.py, as planar) prescribes the
+    displacement whose generalized-alpha acceleration is the record: the accelerations are the
+    rotated record up to the driver's start-up correction (measured 4.5e-4 m/s^2 =
+    1.5e-4 of PGA, at t < 0.2 s; tolerance 2e-3 m/s^2), the displacements within O(dt^2) of its exact integral
+    (measured 7.5e-6 m at dt = 5 ms; before, the exact integral to 1e-12 m, with accelerations that
+    zig-zagged about the record)."""
     h1, h2, vert = _burst(2.0, 3.0, name="h1"), _burst(1.3, 2.0, name="h2"), _burst(4.0, 1.0, name="v")
     th = 30.0
     d = vx.Deck3DSpec(spans=(L,), elements_per_span=4, **DECK)
@@ -31,9 +36,13 @@ def test_incidence_rotates_the_horizontal_components():
     t = res.time
     u1, u2, uv = h1.at(t).disp, h2.at(t).disp, vert.at(t).disp
     c, s = math.cos(math.radians(th)), math.sin(math.radians(th))
-    assert np.abs(res["ground/default/ux"] - (c * u1 - s * u2)).max() < 1e-12
-    assert np.abs(res["ground/default/uz"] - (s * u1 + c * u2)).max() < 1e-12
-    assert np.abs(res["ground/default/uy"] - uv).max() < 1e-12
+    assert np.abs(res["ground/default/ux"] - (c * u1 - s * u2)).max() < 3e-5
+    assert np.abs(res["ground/default/uz"] - (s * u1 + c * u2)).max() < 3e-5
+    assert np.abs(res["ground/default/uy"] - uv).max() < 3e-5
+    a1, a2, av = h1.at(t).acc, h2.at(t).acc, vert.at(t).acc
+    assert np.abs(res["ground/default/ax"] - (c * a1 - s * a2)).max() < 2e-3
+    assert np.abs(res["ground/default/az"] - (s * a1 + c * a2)).max() < 2e-3
+    assert np.abs(res["ground/default/ay"] - av).max() < 2e-3
 
 
 def test_incidence_90_equals_transverse_component():

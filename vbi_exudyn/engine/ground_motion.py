@@ -36,15 +36,28 @@ from the record by that correction only (reported as ``peak_correction``).
 :class:`GroundDriver` applies the same relations step by step from the ground's committed
 state, so a step the solver shortens after a Newton failure still ends on the record (the
 wanted acceleration is then the table's, linear between grid points).
+
+One driver serves the planar and the spatial engine: :func:`ground_driver` takes the prescribed
+coordinates of every moving ground node as :class:`DriveComponent` items, 2 per node in planar
+models (x, y), 3 in spatial ones (x, y, z).  A component is a weighted sum of records
+(``terms``): the spatial incidence rotation u_x = H1 cos θ - H2 sin θ, u_z = H1 sin θ + H2 cos θ
+(:class:`~vbi_exudyn.specs.three_d.GroundMotion3D`) is the same sum of the components' consistent
+histories, since :func:`consistent_history` is linear in the record (the start-up correction
+included: it is linear in the history's velocity and displacement errors).  Wave passage
+(Der Kiureghian & Neuenhofer 1992; Eurocode 8-2 §3.3: the same motion, delayed by x / c at a
+support x from the first) is one ground node per support line with ``shift = x / c + delay``.
+Limits: rigid-ground kinematics per node (no loss of coherence, no site response), the motion
+is held at its value at the scenario's end.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import List, Sequence
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-__all__ = ["alpha_parameters", "consistent_history", "GroundHistory", "GroundDriver"]
+__all__ = ["alpha_parameters", "consistent_history", "GroundHistory", "GroundDriver", "DriveComponent",
+           "ground_driver", "ground_keys"]
 
 
 def alpha_parameters(spectral_radius: float):
@@ -202,3 +215,65 @@ class GroundDriver:
         self.state = self._trial[1]
         self.t = t
         self._trial = None
+
+
+def ground_keys(groups: Sequence[str], wave_speed: Optional[float]) -> List[str]:
+    """Ground-node key of every support line from its group name: the group itself, or
+    ``<group>@<line index>`` with wave passage (one ground node per line)."""
+    if wave_speed is not None:
+        return [f"{g}@{i}" for i, g in enumerate(groups)]
+    return list(groups)
+
+
+@dataclass(frozen=True)
+class DriveComponent:
+    """One prescribed coordinate of a moving ground node.
+
+    ``connector``: the ``ObjectConnectorCoordinate`` whose offset is the ground displacement;
+    ``label``: its channel (``ground/<key>/a<x|y|z>``, key of ``meta["ground_start_correction"]``);
+    ``terms``: (weight, GroundMotion or None) pairs, the component is their weighted sum;
+    ``shift`` [s]: the records start at t = shift (group delay plus wave passage).
+    """
+
+    connector: int
+    label: str
+    terms: Tuple[Tuple[float, object], ...]
+    shift: float = 0.0
+
+
+def ground_driver(components: Sequence[DriveComponent], *, h: float, n_steps: int, t_hold: float,
+                  spectral_radius: float):
+    """The :class:`GroundDriver` of ``components`` (``None`` if none moves) and the peak start-up
+    correction [m/s²] per component label.
+
+    Terms without a record or with zero weight are dropped; a component without terms keeps its
+    constant zero offset.  A single record of weight 1 is driven by its own consistent history
+    (bit for bit what the planar engine always did); a weighted sum by the same sum of the
+    records' histories (each computed once per record and shift).
+    """
+    cache: Dict[tuple, GroundHistory] = {}
+
+    def history(motion, shift):
+        key = (id(motion), float(shift))
+        if key not in cache:
+            cache[key] = consistent_history(motion, shift=shift, h=h, n_steps=n_steps, t_hold=t_hold,
+                                            spectral_radius=spectral_radius)
+        return cache[key]
+
+    conns, hist, corrections = [], [], {}
+    for comp in components:
+        terms = [(float(w), m) for w, m in comp.terms if m is not None and float(w) != 0.0]
+        if not terms:
+            continue  # the constant zero offset
+        if len(terms) == 1 and terms[0][0] == 1.0:
+            hh = history(terms[0][1], comp.shift)
+        else:
+            parts = [(w, history(m, comp.shift)) for w, m in terms]
+            disp, vel, acc, rec = (sum(w * getattr(p, f) for w, p in parts) for f in ("disp", "vel", "acc", "record"))
+            hh = GroundHistory(h=h, disp=disp, vel=vel, acc=acc, record=rec,
+                               peak_correction=float(np.abs(acc - rec)[1:].max()) if len(acc) > 1 else 0.0)
+        conns.append(comp.connector)
+        hist.append(hh)
+        corrections[comp.label] = hh.peak_correction
+    driver = GroundDriver(conns, hist, h, spectral_radius) if conns else None
+    return driver, corrections

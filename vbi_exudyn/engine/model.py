@@ -433,7 +433,7 @@ def _ground_drivers(scenario, sub: BuiltSubstructure, mbs):
     by one PreStep call for all ground nodes. A user-given ``ground_displacement``
     callable stays a Python PreStep driver of u(t).
     """
-    from .ground_motion import GroundDriver, consistent_history
+    from .ground_motion import DriveComponent, ground_driver
     from .substructure import ground_keys
 
     drivers, corrections = [], {}
@@ -462,7 +462,7 @@ def _ground_drivers(scenario, sub: BuiltSubstructure, mbs):
         keys = ground_keys(scenario.deck, ex)
         xs = scenario.deck.support_positions
         seen = set()
-        conns, hist = [], []
+        comps = []
         for i, k in enumerate(keys):
             if k in seen:
                 continue
@@ -470,16 +470,12 @@ def _ground_drivers(scenario, sub: BuiltSubstructure, mbs):
             grp = ex.groups[scenario.deck.supports[i].ground]
             shift = (xs[i] / ex.wave_speed if ex.wave_speed else 0.0) + grp.delay
             g = sub.grounds[k]
-            for conn, motion, c in ((g.drive_x, grp.longitudinal, "x"), (g.drive_y, grp.vertical, "y")):
-                if motion is None:
-                    continue  # the constant zero offset
-                hh = consistent_history(motion, shift=shift, h=scenario.dt, n_steps=scenario.n_steps,
-                                        t_hold=scenario.duration, spectral_radius=scenario.solver.spectral_radius)
-                conns.append(conn)
-                hist.append(hh)
-                corrections[f"ground/{k}/a{c}"] = hh.peak_correction
-        if conns:
-            drivers.append(GroundDriver(conns, hist, scenario.dt, scenario.solver.spectral_radius))
+            comps += [DriveComponent(g.drive_x, f"ground/{k}/ax", ((1.0, grp.longitudinal),), shift),
+                      DriveComponent(g.drive_y, f"ground/{k}/ay", ((1.0, grp.vertical),), shift)]
+        drv, corrections = ground_driver(comps, h=scenario.dt, n_steps=scenario.n_steps, t_hold=scenario.duration,
+                                         spectral_radius=scenario.solver.spectral_radius)
+        if drv is not None:
+            drivers.append(drv)
     return drivers, corrections
 
 

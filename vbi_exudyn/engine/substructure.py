@@ -71,13 +71,9 @@ class BuiltSubstructure:
 
 def ground_keys(deck: DeckSpec, excitation) -> List[str]:
     """Ground-node key of every support line."""
-    keys = []
-    for i, s in enumerate(deck.supports):
-        if excitation is not None and excitation.wave_speed is not None:
-            keys.append(f"{s.ground}@{i}")
-        else:
-            keys.append(s.ground)
-    return keys
+    from .ground_motion import ground_keys as _keys
+
+    return _keys([s.ground for s in deck.supports], excitation.wave_speed if excitation is not None else None)
 
 
 def build_substructure(mbs, deck: DeckSpec, built_deck: BuiltDeck, hooks: StepHooks, *, moving: bool,

@@ -433,9 +433,15 @@ class GroundMotion3D:
 
 @dataclass(frozen=True)
 class Excitation3D:
-    """Ground motion of every support group (``groups``: support ``ground`` name -> :class:`GroundMotion3D`)."""
+    """Ground motion of every support group (``groups``: support ``ground`` name -> :class:`GroundMotion3D`).
+
+    ``wave_speed`` [m/s] (as the planar :class:`~vbi_exudyn.specs.excitation.Excitation`): wave
+    passage, every support line gets the one group's motion delayed by x / wave_speed (x from the
+    first support line); :meth:`wave_passage` builds it.
+    """
 
     groups: Mapping[str, GroundMotion3D] = field(default_factory=dict)
+    wave_speed: Optional[float] = None
 
     def __post_init__(self):
         if not self.groups:
@@ -443,6 +449,17 @@ class Excitation3D:
         for k, g in self.groups.items():
             if not isinstance(g, GroundMotion3D):
                 raise SpecError(f"excitation3d.groups[{k}]", g, "must be a GroundMotion3D")
+        if self.wave_speed is not None:
+            check_positive("excitation3d.wave_speed", self.wave_speed)
+            if len(self.groups) != 1:
+                raise SpecError("excitation3d.wave_speed", self.wave_speed, "wave passage needs exactly one group")
+
+    @classmethod
+    def wave_passage(cls, *, speed: float, longitudinal=None, transverse=None, vertical=None,
+                     incidence_deg: float = 0.0) -> "Excitation3D":
+        """Every support line gets the same record, delayed by x / ``speed`` [m/s]."""
+        return cls(groups={"default": GroundMotion3D(longitudinal=longitudinal, transverse=transverse,
+                                                     vertical=vertical, incidence_deg=incidence_deg)}, wave_speed=speed)
 
     @classmethod
     def uniform(cls, *, longitudinal=None, transverse=None, vertical=None, incidence_deg: float = 0.0) -> "Excitation3D":

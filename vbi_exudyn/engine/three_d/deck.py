@@ -17,7 +17,7 @@ cross-section shear mode.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List
+from typing import Dict, List, Optional
 
 import numpy as np
 
@@ -110,6 +110,22 @@ class Ground3D:
         return bool(self.drives)
 
 
+def ground_keys_3d(scenario) -> List[str]:
+    """Ground-node key of every support line of a 3D scenario: its group, or ``<group>@<line>``
+    under wave passage (as the planar engine, :func:`vbi_exudyn.engine.ground_motion.ground_keys`)."""
+    from ..ground_motion import ground_keys
+
+    ex = scenario.excitation
+    return ground_keys(scenario.ground_groups, getattr(ex, "wave_speed", None) if ex is not None else None)
+
+
+def build_grounds_3d(mbs, scenario, *, fixed_node: int) -> Dict[str, Ground3D]:
+    """One ground node per key of :func:`ground_keys_3d` (moving iff the scenario has an excitation;
+    its x, y, z are driven by :class:`~vbi_exudyn.engine.ground_motion.GroundDriver`)."""
+    moving = scenario.excitation is not None
+    return {k: build_ground_3d(mbs, moving=moving, fixed_node=fixed_node) for k in sorted(set(ground_keys_3d(scenario)))}
+
+
 def build_ground_3d(mbs, *, moving: bool, fixed_node: int) -> Ground3D:
     if not moving:
         return Ground3D(node=fixed_node, coord_markers=[int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=fixed_node, coordinate=c)))
@@ -136,13 +152,15 @@ class CoreSupports:
     constraint: Dict[str, Dict[str, bool]]
 
 
-def build_core_supports(mbs, deck: Deck3DSpec, bd: BuiltDeck3D, grounds: Dict[str, Ground3D], fixed_node: int) -> CoreSupports:
-    """Bearings on the deck axis at each support line (x, y, z per the specs) and a torsion fork."""
+def build_core_supports(mbs, deck: Deck3DSpec, bd: BuiltDeck3D, grounds: Dict[str, Ground3D], fixed_node: int,
+                        keys: Optional[List[str]] = None) -> CoreSupports:
+    """Bearings on the deck axis at each support line (x, y, z per the specs) and a torsion fork;
+    ``keys``: the ground key of every line (:func:`ground_keys_3d`; default: its group)."""
     fixed_c = [int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=fixed_node, coordinate=0)))]
     conns, cons, gl = {}, {}, []
     for i, (s, tr, name) in enumerate(zip(deck.supports, deck.transverse, deck.support_names)):
         nd = bd.nodes[bd.support_nodes[i]]
-        g = grounds[s.ground]
+        g = grounds[keys[i] if keys is not None else s.ground]
         gl.append(g)
         dm = [int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=nd, coordinate=c))) for c in range(NODE_DOFS)]
         c, k = {}, {}

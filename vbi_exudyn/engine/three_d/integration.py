@@ -14,6 +14,9 @@ from .substructure import BearingSite, build_substructure_3d
 
 
 def build_substructure_for(mbs, scenario, deck: BuiltDeck3D, grounds: Dict[str, Ground3D], hooks):
+    from .deck import ground_keys_3d
+
+    keys = ground_keys_3d(scenario)  # the ground node of every line (one per line under wave passage)
     sub = scenario.substructure
     sites, piers, ground_of = [], {}, {}
     ne = len(deck.elements)
@@ -26,9 +29,9 @@ def build_substructure_for(mbs, scenario, deck: BuiltDeck3D, grounds: Dict[str, 
         for b in line.bearings:
             m = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=deck.elements[e], localPosition=[float(lx), 0.0, float(b.z)])))
             sites.append(BearingSite(name=b.name, support=b.support, x=x, z=float(b.z), deck_marker=m, pier=pier))
-            ground_of[b.name] = grounds[line.ground].node
+            ground_of[b.name] = grounds[keys[i]].node
         if pier is not None:
             piers[pier] = (line.pier, x)
-            ground_of[pier] = grounds[line.ground].node
+            ground_of[pier] = grounds[keys[i]].node
     return build_substructure_3d(mbs, sites=sites, piers=piers, ground_node_of=lambda name: ground_of[name],
                                  deck_level=0.0, hooks=hooks, gravity=scenario.gravity)

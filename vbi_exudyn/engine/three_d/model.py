@@ -17,7 +17,8 @@ from ...specs.three_d import Scenario3D
 from ..model import Modes
 from . import modal
 from .contact import ContactSet3D
-from .deck import RYZ, RZY, BuiltDeck3D, CoreSupports, Ground3D, build_core_supports, build_deck_3d, build_ground_3d
+from .deck import (RYZ, RZY, BuiltDeck3D, CoreSupports, Ground3D, build_core_supports, build_deck_3d, build_grounds_3d,
+                   ground_keys_3d)
 from .vehicles import BuiltVehicle3D, build_vehicle_3d
 
 _FORCE = exu.OutputVariableType.Force
@@ -113,18 +114,17 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
     sc, mbs = new_system()
     hooks = StepHooks()
     d = scenario.deck
-    moving = scenario.excitation is not None
     fixed = int(mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0], visualization=eii.VNodePointGround(show=False))))
     deck = build_deck_3d(mbs, d, gravity=scenario.gravity, self_weight=scenario.deck_self_weight)
-    group_names = sorted(set(scenario.ground_groups))
-    grounds = {g: build_ground_3d(mbs, moving=moving, fixed_node=fixed) for g in group_names}
+    keys = ground_keys_3d(scenario)  # ground node of every support line (one per line under wave passage)
+    grounds = build_grounds_3d(mbs, scenario, fixed_node=fixed)
     sub = None
     supports = None
     if scenario.substructure is not None:
         from .integration import build_substructure_for
         sub = build_substructure_for(mbs, scenario, deck, grounds, hooks)
     else:
-        supports = build_core_supports(mbs, d, deck, grounds, fixed)
+        supports = build_core_supports(mbs, d, deck, grounds, fixed, keys)
     L = d.length
     vehicles = []
     for p in scenario.vehicles:
@@ -133,7 +133,7 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
                                          gravity=scenario.gravity))
     contacts = None
     if vehicles:
-        first, last = scenario.ground_groups[0], scenario.ground_groups[-1]
+        first, last = keys[0], keys[-1]
         contacts = ContactSet3D(mbs, deck=deck, approach=grounds[first], exit_=grounds[last], vehicles=vehicles,
                                 deck_length=L, duration=scenario.duration, dt=scenario.dt,
                                 unilateral=scenario.contact == "unilateral", iterate_slip=scenario.iterate_tyre_slip)
@@ -198,17 +198,40 @@ def _static_stage(model: CompiledModel3D) -> None:
 
 
 def _ground_drivers(model: CompiledModel3D):
+    """The ground driver of the moving ground nodes (the planar engine's
+    :class:`~vbi_exudyn.engine.ground_motion.GroundDriver`, 3 components per node) and the peak
+    start-up correction [m/s²] per ground channel (``ground/<key>/a<x|y|z>``).
+
+    Every component is the record combination of :class:`~vbi_exudyn.specs.three_d.GroundMotion3D`
+    (incidence θ: u_x = H1 cos θ - H2 sin θ, u_y = V, u_z = H1 sin θ + H2 cos θ), driven so that its
+    generalized-α acceleration is the record at every step; each line starts at its group delay
+    plus x / ``wave_speed`` under wave passage (as planar).
+    """
+    import math
+
+    from ..ground_motion import DriveComponent, ground_driver
+
     sc = model.scenario
     ex = sc.excitation
     if ex is None:
-        return []
-    grid = np.minimum(np.arange(sc.n_steps + 3) * sc.dt, sc.duration)
-    out = []
-    for name, g in model._grounds.items():
-        grp = ex.groups[name]
-        tab = np.array(grp.displacement(grid)).T.copy()  # (n_grid, 3)
-        out.append((g, grp, tab))
-    return out
+        return None, {}
+    keys = ground_keys_3d(sc)
+    xs = sc.deck.support_positions
+    comps, seen = [], set()
+    for i, k in enumerate(keys):
+        if k in seen:
+            continue
+        seen.add(k)
+        grp = ex.groups[sc.ground_groups[i]]
+        shift = (xs[i] / ex.wave_speed if ex.wave_speed else 0.0) + grp.delay
+        th = math.radians(float(grp.incidence_deg))
+        c, s = math.cos(th), math.sin(th)
+        h1, h2 = grp.longitudinal, grp.transverse
+        dx, dy, dz = model._grounds[k].drives
+        comps += [DriveComponent(dx, f"ground/{k}/ax", ((c, h1), (-s, h2)), shift),
+                  DriveComponent(dy, f"ground/{k}/ay", ((1.0, grp.vertical),), shift),
+                  DriveComponent(dz, f"ground/{k}/az", ((s, h1), (c, h2)), shift)]
+    return ground_driver(comps, h=sc.dt, n_steps=sc.n_steps, t_hold=sc.duration, spectral_radius=sc.solver.spectral_radius)
 
 
 def _make_recorder(model: CompiledModel3D) -> Recorder:
@@ -223,7 +246,7 @@ def _make_recorder(model: CompiledModel3D) -> Recorder:
         pos = sc.deck.support_positions
         xs = tuple(0.5 * (pos[i] + pos[i + 1]) for i in range(len(pos) - 1))
     nodes, wts = bd.weights(np.array(xs))
-    g_first = model._grounds.get(sc.ground_groups[0]) if sc.ground_groups else None
+    g_first = model._grounds.get(ground_keys_3d(sc)[0]) if sc.ground_groups else None
     g0 = list(ltg(g_first.node)) if g_first is not None and g_first.moving else None
     for x, nd, w in zip(xs, nodes, wts):
         key = f"deck/x={_fmt_x(x)}"
@@ -325,21 +348,10 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
     solver = exu.MainSolverImplicitSecondOrder()
     cs = model._contacts
     sdata = mbs.systemData
-    drivers = _ground_drivers(model)
-    dt = sc.dt
-    if drivers:
-        def drive_ground(mbs_, t):
-            # PreStep gets the step's end time: prescribe the ground there
-            k = int(round(t / dt))
-            for g, grp, tab in drivers:
-                if abs(k * dt - t) <= 1e-9 * dt and k < len(tab):
-                    u = tab[k]
-                else:
-                    u = [float(np.asarray(c)[0]) for c in grp.displacement(np.array([t]))]
-                for c in range(3):
-                    mbs_.SetObjectParameter(g.drives[c], "offset", float(u[c]))
-
-        hooks.pre_step.append(drive_ground)
+    driver, ground_corrections = _ground_drivers(model)
+    if driver is not None:  # PreStep gets the step's end time: the driver prescribes the ground there
+        hooks.pre_step.append(driver.pre_step)
+        hooks.post_step.append(driver.post_step)
     if cs is not None:
         hooks.pre_step.append(lambda mbs_, t: cs.place(mbs_, t))
         if cs.unilateral or (cs.iterate_slip and np.any(np.isfinite(cs.mu))):
@@ -393,7 +405,7 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
             "steps": int(state["step"]) - 1, "python_callback_s": float(hooks.seconds),
             "python_callbacks": int(hooks.calls), "contact_switches": int(cs.switches) if cs else 0,
             "tyre_slide_events": int(cs.slide_events) if cs else 0,
-            "static_wheel_loads": model.static_wheel_loads}
+            "static_wheel_loads": model.static_wheel_loads, "ground_start_correction": ground_corrections}
     if model._sub is not None:
         meta.update(model._sub.meta())
     meta["vehicle_safety"] = _vehicle_safety(model, t_arr, ch)

@@ -61,16 +61,23 @@ def test_3d_step_reductions_warn_and_keep_the_output_grid_uniform():
     assert res.meta["steps"] > sc.n_steps  # the sub-steps happened ...
     _uniform(res, sc)  # ... and the output is on the requested grid
     np.testing.assert_allclose(res.time, ref.time, rtol=0, atol=1e-12)
-    # grid samples a step jumped over are interpolated linearly: the ground displacement is then
-    # within h^2/8 max|a| of the record (measured 1.1e-5 m against the bound 1.1e-5 m + 1 %)
+    # the ground driver (engine/ground_motion.py, as planar) follows the record's acceleration on the
+    # sub-steps too (the table's, linear between grid points), and grid samples a step jumped over
+    # are interpolated linearly: ground acceleration within 2e-3 of max|a| of the record (measured
+    # 8.2e-4; 2.8e-5 without reductions: the start-up correction); the ground displacement is the
+    # sub-stepped integrator's double integral of the record, within h^2 max|a| of the exact one
+    # (measured 0.42 h^2 max|a| = 3.8e-5 m; 0.08 h^2 max|a| without reductions)
     t = res.time
     c, sn = math.cos(math.radians(30.0)), math.sin(math.radians(30.0))
     ux = c * H1.at(t).disp - sn * H2.at(t).disp
+    ax = c * H1.at(t).acc - sn * H2.at(t).acc
     a_max = np.abs(c * H1.acc - sn * H2.acc).max()
-    assert np.abs(res["ground/default/ux"] - ux).max() <= 1.01 * sc.dt ** 2 / 8 * a_max
+    assert np.abs(res["ground/default/ax"] - ax).max() <= 2e-3 * a_max
+    assert np.abs(res["ground/default/ux"] - ux).max() <= sc.dt ** 2 * a_max
     # and the deck response matches the run without reductions (max difference / peak, measured:
-    # ux 2.8e-4, uz 1.3e-4, uy 2.2e-3 -- the small vertical response, where the tolerances differ most)
-    for ch, tol in (("deck/x=15/ux", 1e-3), ("deck/x=15/uz", 1e-3), ("deck/x=15/uy", 5e-3)):
+    # ux 7.7e-4, uz 4.0e-4, uy 5.5e-3 -- the small vertical response; the absolute displacements
+    # carry the ground's O(h^2) difference between the sub-stepped and the full-step run)
+    for ch, tol in (("deck/x=15/ux", 2e-3), ("deck/x=15/uz", 1e-3), ("deck/x=15/uy", 1.5e-2)):
         err = np.abs(res[ch] - ref[ch]).max() / np.abs(ref[ch]).max()
         assert err < tol, (ch, err)
 

@@ -10,6 +10,7 @@ against the superposition of runs with each support line excited alone.
 import math
 
 import numpy as np
+import pytest
 import vbi_exudyn as vx
 from vbi_exudyn.records import GroundMotion, default_record
 
@@ -169,3 +170,15 @@ def test_wave_passage_equals_superposition_of_lines_excited_alone():
     assert max(dev_a.values()) < 1e-9, dev_a
     assert max(dev_b.values()) < 5e-4, dev_b
     assert abs(dev_u["bearing/S0L/ux_rel"]) > 0.1, dev_u
+
+
+def test_bad_wave_speed():
+    """As planar: the wave speed must be > 0 and wave passage needs exactly one group."""
+    g = vx.GroundMotion3D(longitudinal=H)
+    for bad in (0.0, -100.0, "fast"):
+        with pytest.raises(vx.SpecError, match="wave_speed"):
+            vx.Excitation3D(groups={"default": g}, wave_speed=bad)
+    with pytest.raises(vx.SpecError, match="wave_speed"):
+        vx.Excitation3D(groups={"A": g, "B": g}, wave_speed=200.0)
+    ex = vx.Excitation3D.wave_passage(speed=200.0, longitudinal=H, transverse=H, incidence_deg=45.0)
+    assert ex.wave_speed == 200.0 and ex.groups["default"].incidence_deg == 45.0

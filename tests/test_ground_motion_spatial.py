@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 import pytest
+
 import vbi_exudyn as vx
 from vbi_exudyn.records import GroundMotion, default_record
 
@@ -76,8 +77,7 @@ def test_support_accelerations_follow_the_rotated_records():
     degrees, 0.35 s later), 3 s at 1 ms: every ground node's acceleration, and the pinned deck
     points', equals the record components in bridge axes at every step to round-off once the
     0.2 s start-up window after the group's start is over (measured 8.5e-9 of PGA: Newton's tolerance
-    on the constraints; tolerance 5e-8),
-    and within it differs by the start-up correction only (the built-in records do not start at
+    on the constraints; tolerance 5e-8), and within it differs by the start-up correction only (the built-in records do not start at
     rest: the vertical one at 25 % of its PGA), which meta["ground_start_correction"] reports per
     channel (measured 0.34 % of the vertical PGA, as the planar engine; tolerance 0.5 %).
     Displacements within O(dt^2) of the records' exact integral (measured 2.4e-5 m, tolerance 5e-5)."""
@@ -110,7 +110,8 @@ def test_support_accelerations_follow_the_rotated_records():
 
 def test_spatial_ground_node_is_the_planar_one():
     """The same x and y records drive the planar and the spatial ground node through one driver:
-    identical ground channels (1e-12 m, 1e-9 m/s^2)."""
+    identical ground displacements (measured 0 m; tolerance 1e-12 m) and accelerations to Newton's
+    tolerance (measured 6e-10 m/s^2; tolerance 5e-9 m/s^2)."""
     res3 = vx.simulate_3d(_scenario(spans=(20.0,), groups={"default": dict(longitudinal=H, vertical=V)},
                                     duration=1.0, dt=2e-3))
     d2 = vx.DeckSpec(spans=(20.0,), EI=2.05e11, EA=1e11, mass_per_length=12000.0, elements_per_span=4)
@@ -120,7 +121,7 @@ def test_spatial_ground_node_is_the_planar_one():
         print(c, np.abs(res3[f"ground/default/u{c}"] - res2[f"ground/default/u{c}"]).max(),
               np.abs(res3[f"ground/default/a{c}"] - res2[f"ground/default/a{c}"]).max())
         assert np.abs(res3[f"ground/default/u{c}"] - res2[f"ground/default/u{c}"]).max() < 1e-12
-        assert np.abs(res3[f"ground/default/a{c}"] - res2[f"ground/default/a{c}"]).max() < 1e-9
+        assert np.abs(res3[f"ground/default/a{c}"] - res2[f"ground/default/a{c}"]).max() < 5e-9
     assert np.abs(res3["ground/default/uz"]).max() == 0.0
 
 

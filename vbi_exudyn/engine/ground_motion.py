@@ -57,7 +57,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 __all__ = ["alpha_parameters", "consistent_history", "GroundHistory", "GroundDriver", "DriveComponent",
-           "ground_driver", "ground_keys"]
+           "ground_driver", "ground_keys", "ground_nodes"]
 
 
 def alpha_parameters(spectral_radius: float):
@@ -223,6 +223,21 @@ def ground_keys(groups: Sequence[str], wave_speed: Optional[float]) -> List[str]
     if wave_speed is not None:
         return [f"{g}@{i}" for i, g in enumerate(groups)]
     return list(groups)
+
+
+def ground_nodes(keys: Sequence[str], line_groups: Sequence[str], positions: Sequence[float], excitation):
+    """(key, group motion, shift [s]) of every distinct ground node, in the order of the lines.
+
+    ``keys`` from :func:`ground_keys`, ``line_groups`` the group name of every line, ``positions`` its
+    x [m] (from the first line); shift = x / ``excitation.wave_speed`` (wave passage) + the group's delay.
+    """
+    seen = set()
+    for i, k in enumerate(keys):
+        if k in seen:
+            continue
+        seen.add(k)
+        grp = excitation.groups[line_groups[i]]
+        yield k, grp, (positions[i] / excitation.wave_speed if excitation.wave_speed else 0.0) + grp.delay
 
 
 @dataclass(frozen=True)

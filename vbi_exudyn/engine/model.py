@@ -433,7 +433,7 @@ def _ground_drivers(scenario, sub: BuiltSubstructure, mbs):
     by one PreStep call for all ground nodes. A user-given ``ground_displacement``
     callable stays a Python PreStep driver of u(t).
     """
-    from .ground_motion import DriveComponent, ground_driver
+    from .ground_motion import DriveComponent, ground_driver, ground_nodes
     from .substructure import ground_keys
 
     drivers, corrections = [], {}
@@ -459,16 +459,9 @@ def _ground_drivers(scenario, sub: BuiltSubstructure, mbs):
         drivers.append(_Callable())
     elif scenario.excitation is not None:
         ex = scenario.excitation
-        keys = ground_keys(scenario.deck, ex)
-        xs = scenario.deck.support_positions
-        seen = set()
         comps = []
-        for i, k in enumerate(keys):
-            if k in seen:
-                continue
-            seen.add(k)
-            grp = ex.groups[scenario.deck.supports[i].ground]
-            shift = (xs[i] / ex.wave_speed if ex.wave_speed else 0.0) + grp.delay
+        for k, grp, shift in ground_nodes(ground_keys(scenario.deck, ex), [s.ground for s in scenario.deck.supports],
+                                          scenario.deck.support_positions, ex):
             g = sub.grounds[k]
             comps += [DriveComponent(g.drive_x, f"ground/{k}/ax", ((1.0, grp.longitudinal),), shift),
                       DriveComponent(g.drive_y, f"ground/{k}/ay", ((1.0, grp.vertical),), shift)]

@@ -209,21 +209,14 @@ def _ground_drivers(model: CompiledModel3D):
     """
     import math
 
-    from ..ground_motion import DriveComponent, ground_driver
+    from ..ground_motion import DriveComponent, ground_driver, ground_nodes
 
     sc = model.scenario
     ex = sc.excitation
     if ex is None:
         return None, {}
-    keys = ground_keys_3d(sc)
-    xs = sc.deck.support_positions
-    comps, seen = [], set()
-    for i, k in enumerate(keys):
-        if k in seen:
-            continue
-        seen.add(k)
-        grp = ex.groups[sc.ground_groups[i]]
-        shift = (xs[i] / ex.wave_speed if ex.wave_speed else 0.0) + grp.delay
+    comps = []
+    for k, grp, shift in ground_nodes(ground_keys_3d(sc), sc.ground_groups, sc.deck.support_positions, ex):
         th = math.radians(float(grp.incidence_deg))
         c, s = math.cos(th), math.sin(th)
         h1, h2 = grp.longitudinal, grp.transverse

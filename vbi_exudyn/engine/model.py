@@ -14,6 +14,7 @@ from .substructure import BearingMonitor, BuiltSubstructure, build_substructure
 from .hooks import StepHooks
 from .moving_force import MovingForces
 from .recorder import Recorder
+from .result_meta import bearing_meta, hinge_summary, pier_meta, trapezoidal_work
 from .vehicles import BuiltVehicle, build_vehicle
 from ..errors import SolveError
 from ..results import Results
@@ -536,9 +537,7 @@ def _bearing_channels(rec: Recorder, sub: BuiltSubstructure, mon) -> None:
             mon.unseated[:] |= flag[-1]
         # dissipated energy: own force (without the elastic stopper) work minus stored energy
         own = shear - np.sign(u) * mon.k_stop * np.maximum(np.abs(u) - mon.gap, 0.0)
-        work = np.zeros_like(u)
-        if len(u) > 1:
-            work[1:] = np.cumsum(0.5 * (own[1:] + own[:-1]) * np.diff(u, axis=0), axis=0)
+        work = trapezoidal_work(u, own)
         stored = 0.5 * mon.kx * u**2
         for k, j in fr.items():
             stored[:, k] = own[:, k] ** 2 / (2.0 * mon.k_stick[j])
@@ -559,29 +558,12 @@ def _bearing_channels(rec: Recorder, sub: BuiltSubstructure, mon) -> None:
 
 
 def _bearing_meta(sub: BuiltSubstructure, mon, t_arr) -> dict:
-    """``Results.meta["bearings"][name]``: peak displacement and rubber shear strain against its capacity
-    (JRA: 250 % at Level 2), dissipated energy and unseating, with the first times of exceedance."""
+    """``Results.meta["bearings"][name]`` (:func:`.result_meta.bearing_meta`, shared with 3D)."""
     h = getattr(mon, "histories", None)
-    out = {}
-    if h is None or len(t_arr) == 0:
-        return out
-
-    def first(mask):
-        i = np.flatnonzero(mask)
-        return float(t_arr[i[0]]) if i.size else None
-
-    for k, b in enumerate(sub.bearings):
-        g = h["gamma"].get(k)
-        cap = float(b.spec.shear_strain_capacity) if g is not None else None
-        t_un = float(mon.time_unseated[k]) if np.isfinite(mon.time_unseated[k]) else first(h["unseated"][:, k])
-        out[b.name] = {"shear_strain_max": float(g.max()) if g is not None else None,
-                       "shear_strain_capacity": cap,
-                       "time_capacity_exceeded": first(g > cap) if g is not None else None,
-                       "dissipated_energy": float(h["dissipated"][-1, k]),
-                       "displacement_max": float(np.abs(h["u"][:, k]).max()),
-                       "unseated": bool(mon.unseated[k]),
-                       "time_unseated": t_un}
-    return out
+    if h is None:
+        return {}
+    return bearing_meta(t_arr, [b.name for b in sub.bearings], h["u"], h["dissipated"], h["unseated"], mon.unseated,
+                        mon.time_unseated, h["gamma"], {k: b.spec.shear_strain_capacity for k, b in enumerate(sub.bearings)})
 
 
 def _make_recorder(mbs, scenario, deck: BuiltDeck, sub: BuiltSubstructure, monitor, vehicles, contacts, n) -> Recorder:
@@ -870,30 +852,16 @@ def _hinge_channels(model, t_arr, ch, units) -> dict:
         units[f"{key}/dissipated_energy"] = "J"
         # rotation ductility = max |theta| / theta_y of the law ("ductility" is its old alias);
         # residual_rotation = committed plastic rotation at the end (not the last total rotation)
-        mu_rot = float(hs.rotation_ductility(p.name))
-        meta[p.name] = {"rotation_ductility": mu_rot, "ductility": mu_rot,
-                        "residual_rotation": float(sg * hs.residual_rotation(p.name)),
-                        "yield_rotation": float(p.spec.hinge.theta_y) if hasattr(p.spec.hinge, "theta_y") else None,
-                        "dissipated_energy": float(np.asarray(hs.dissipated_energy(p.name))[-1])}
+        meta[p.name] = hinge_summary(hs.rotation_ductility(p.name), sg * hs.residual_rotation(p.name),
+                                     float(p.spec.hinge.theta_y) if hasattr(p.spec.hinge, "theta_y") else None,
+                                     np.asarray(hs.dissipated_energy(p.name))[-1])
     return meta
 
 
 def _pier_meta(model, t_arr, ch, hinge_meta) -> dict:
-    """``meta["piers"]``: drift, ductilities, residuals and damage state of piers with a capacity."""
-    from ..sections.assessment import pier_assessment
-
-    out = {}
-    for p in model._sub.piers:
-        cap = getattr(p.spec, "capacity", None)
-        key = f"pier/{p.name}/top/ux_rel"
-        if cap is None or key not in ch:
-            continue
-        h = hinge_meta.get(p.name)
-        rot = ch.get(f"pier/{p.name}/hinge/rotation")
-        out[p.name] = pier_assessment(t_arr, ch[key], p.spec.height, cap, rotation=rot,
-                                      plastic_rotation_end=h["residual_rotation"] if h else 0.0,
-                                      rotation_yield=h["yield_rotation"] if h and h["yield_rotation"] else None)
-    return out
+    """``meta["piers"]`` (:func:`.result_meta.pier_meta`, shared with 3D)."""
+    return pier_meta(t_arr, ch, [(p.name, p.spec.height, getattr(p.spec, "capacity", None)) for p in model._sub.piers],
+                     hinge_meta)
 
 
 def simulate(scenario: Scenario) -> Results:

@@ -16,6 +16,7 @@ from typing import Optional, Tuple
 
 from ..errors import SpecError, check_nonnegative, check_positive
 from ..hysteresis.base import HysteresisLaw
+from .deck import JRA_SHEAR_STRAIN_CAPACITY
 
 PIER3D_KINDS = ("rigid", "flexible")
 SUPPORT3D_KINDS = ("fixed", "movable", "elastomeric", "friction")
@@ -76,6 +77,11 @@ class Pier3DSpec:
         Stiffness-proportional damping ratio of a flexible column at its lowest
         fixed-base cantilever frequency; a rigid pier has no viscous damping
         (its hinges dissipate hysteretically), so it must be 0 there.
+    capacity : PierCapacity, optional
+        Deformation capacities (the planar ``PierSpec.capacity``, e.g. from
+        :func:`vbi_exudyn.sections.design_pier`): ``Results.meta["piers"]`` assesses the pier in
+        the longitudinal plane and, in ``["transverse"]``, in the transverse plane with the same
+        capacity (a circular column).
     """
 
     height: float
@@ -94,6 +100,7 @@ class Pier3DSpec:
     GA: Optional[float] = None
     elements: int = 16
     damping_ratio: float = 0.0
+    capacity: Optional[object] = None
 
     def __post_init__(self):
         check_positive("pier.height", self.height)
@@ -122,6 +129,10 @@ class Pier3DSpec:
         if int(self.elements) != self.elements or self.elements < 1:
             raise SpecError("pier.elements", self.elements, "must be an integer >= 1")
         check_nonnegative("pier.damping_ratio", self.damping_ratio)
+        from .pier import PierCapacity
+
+        if self.capacity is not None and not isinstance(self.capacity, PierCapacity):
+            raise SpecError("pier.capacity", self.capacity, "must be a vbi_exudyn.PierCapacity")
         if self.damping_ratio >= 1:
             raise SpecError("pier.damping_ratio", self.damping_ratio, "must be < 1 (a ratio)")
         if self.kind == "rigid" and self.damping_ratio > 0:
@@ -221,6 +232,12 @@ class Support3DSpec:
     seat_length, seat_width : float, optional
         Longitudinal (x) and transverse (z) seat: a relative displacement beyond
         it is flagged as unseating.
+    rubber_thickness : float, optional
+        Total rubber thickness t_r [m] (the planar ``SupportSpec`` field): the channel
+        ``bearing/<b>/shear_strain`` = |(u_x, u_z)| / t_r and its peak against
+        ``shear_strain_capacity`` in ``Results.meta["bearings"]``.
+    shear_strain_capacity : float
+        Allowable rubber shear strain (default 2.5 = 250 %, JRA Level 2).
     """
 
     kind: str = "fixed"
@@ -235,6 +252,8 @@ class Support3DSpec:
     k_stick: float = 0.0
     seat_length: Optional[float] = None
     seat_width: Optional[float] = None
+    rubber_thickness: Optional[float] = None
+    shear_strain_capacity: float = JRA_SHEAR_STRAIN_CAPACITY
 
     def __post_init__(self):
         if self.kind not in SUPPORT3D_KINDS:
@@ -258,6 +277,9 @@ class Support3DSpec:
         for f in ("seat_length", "seat_width"):
             if getattr(self, f) is not None:
                 check_positive(f"support.{f}", getattr(self, f))
+        if self.rubber_thickness is not None:
+            check_positive("support.rubber_thickness", self.rubber_thickness)
+        check_positive("support.shear_strain_capacity", self.shear_strain_capacity)
 
     @property
     def vertical_rigid(self) -> bool:

@@ -11,6 +11,7 @@ from .._exu import eii, exu, new_system, simulation_settings
 from ..hooks import StepHooks
 from ..output_grid import OutputGrid, solver_meta
 from ..recorder import Recorder
+from ..result_meta import bearing_meta, pier_meta, trapezoidal_work
 from ...errors import SolveError, SpecError
 from ...results import Results
 from ...specs.three_d import Scenario3D
@@ -70,6 +71,7 @@ class CompiledModel3D:
     static_wheel_loads: dict = field(default_factory=dict)
     _static_q: np.ndarray = None
     _ran: bool = False
+    _bearing_histories: Optional[dict] = field(default=None, repr=False)
 
     @property
     def channel_names(self) -> List[str]:
@@ -271,10 +273,13 @@ def _make_recorder(model: CompiledModel3D) -> Recorder:
 
         rec.computed([f"bearing/{nm}/normal_force" for nm in sup.names] + [f"bearing/{nm}/shear_force" for nm in sup.names]
                      + [f"bearing/{nm}/shear_force_z" for nm in sup.names], ["N"] * (3 * len(sup.names)), support_forces)
+        _bearing_energy_channels(model, rec, sup.names, _core_bearing_springs(sc.deck))
     if model._sub is not None:
         cu = model._sub.channel_units()
         names = model._sub.channel_names()
         rec.computed(names, [cu[k] for k in names], model._sub.channel_vector)
+        if model._sub.bearings:
+            _bearing_energy_channels(model, rec, model._sub.bearing_names, model._sub.bearing_springs())
     cs = model._contacts
     for bv in model._vehicles:
         g = list(ltg(bv.body_node))
@@ -312,6 +317,72 @@ def _make_recorder(model: CompiledModel3D) -> Recorder:
         units = ["N"] * cs.n + ["1"] * cs.n + ["m"] * (3 * cs.n) + ["m"] * len(model._vehicles)
         rec.computed(names, units, contact_channels)
     return rec
+
+
+def _core_bearing_springs(deck) -> list:
+    """(kx, kz, k_stick, rubber thickness, shear-strain capacity) of the deck-axis bearings of each
+    support line (no substructure): elastic x of an elastomeric / spring support, elastic z of a
+    transverse spring; ties and free directions store nothing."""
+    out = []
+    for s, tr in zip(deck.supports, deck.transverse):
+        kx = float(s.kx) if s.kind in ("elastomeric", "spring") else 0.0
+        kz = float(tr.kz) if tr.kind == "spring" else 0.0
+        out.append((kx, kz, None, s.rubber_thickness, s.shear_strain_capacity))
+    return out
+
+
+def _bearing_energy_channels(model: CompiledModel3D, rec: Recorder, names, springs) -> None:
+    """``bearing/<b>/dissipated_energy`` of every bearing and ``bearing/<b>/shear_strain`` of rubber
+    bearings, derived after the run from the recorded histories (the planar definitions,
+    engine/model.py ``_bearing_channels``, in both horizontal directions):
+
+    * dissipated energy = int (V_x du_x + V_z du_z) (trapezoidal rule over the recorded samples,
+      :func:`..result_meta.trapezoidal_work`) minus the stored energy: k_x u_x^2 / 2 + k_z u_z^2 / 2
+      of an elastic bearing, |V|^2 / (2 k_stick) of a friction bearing (its elastic stick spring);
+    * shear strain = |(u_x, u_z)| / t_r, the resultant horizontal shear strain of EN 1337-3:2005
+      §5.3.3.3 (epsilon_q = v_xy / T_q; in-plane in a planar run, |u_x| / t_r).
+
+    The histories are kept on the model for ``meta["bearings"]`` (:func:`_bearings_meta`)."""
+    kx = np.array([s[0] for s in springs], dtype=float)
+    kz = np.array([s[1] for s in springs], dtype=float)
+    fr = [(k, s[2]) for k, s in enumerate(springs) if s[2] is not None]
+    rubber = [k for k, s in enumerate(springs) if s[3] is not None]
+    names = list(names)
+
+    def derived(ch):
+        stack = lambda q: np.stack([ch[f"bearing/{nm}/{q}"] for nm in names], axis=1)  # noqa: E731
+        ux, uz, fx, fz = stack("ux_rel"), stack("uz_rel"), stack("shear_force"), stack("shear_force_z")
+        work = trapezoidal_work(ux, fx) + trapezoidal_work(uz, fz)
+        stored = 0.5 * kx * ux**2 + 0.5 * kz * uz**2
+        for k, k_stick in fr:
+            stored[:, k] = (fx[:, k] ** 2 + fz[:, k] ** 2) / (2.0 * k_stick)
+        diss = work - stored
+        gamma = {k: np.hypot(ux[:, k], uz[:, k]) / springs[k][3] for k in rubber}
+        model._bearing_histories = {"names": names, "ux": ux, "uz": uz, "dissipated": diss, "gamma": gamma,
+                                    "capacity": {k: springs[k][4] for k in rubber}}
+        return list(diss.T) + [gamma[k] for k in rubber]
+
+    rec.derived([f"bearing/{nm}/dissipated_energy" for nm in names] + [f"bearing/{names[k]}/shear_strain" for k in rubber],
+                ["J"] * len(names) + ["1"] * len(rubber), derived)
+
+
+def _bearings_meta(model: CompiledModel3D, t_arr, ch) -> dict:
+    """``meta["bearings"]`` in the planar shape (:func:`..result_meta.bearing_meta`) plus the spatial
+    ``displacement_max_z`` = max |uz_rel|."""
+    h = getattr(model, "_bearing_histories", None)
+    if h is None:
+        return {}
+    names = h["names"]
+    n = len(names)
+    sub = model._sub
+    if sub is not None:
+        flags = np.stack([ch[f"bearing/{nm}/unseated"] for nm in names], axis=1) > 0.5
+        unseated, t_un = sub.unseated, sub._t_unseated
+    else:  # deck-axis supports: no seat
+        flags, unseated, t_un = np.zeros(h["ux"].shape, dtype=bool), np.zeros(n, dtype=bool), np.full(n, np.inf)
+    extra = {nm: {"displacement_max_z": float(np.abs(h["uz"][:, k]).max())} for k, nm in enumerate(names)}
+    return bearing_meta(t_arr, names, h["ux"], h["dissipated"], flags, unseated, t_un, h["gamma"], h["capacity"],
+                        extra=extra)
 
 
 def _run(model: CompiledModel3D, progress=None) -> Results:
@@ -396,7 +467,15 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
             "static_wheel_loads": model.static_wheel_loads}
     if model._sub is not None:
         meta.update(model._sub.meta())
+    # the planar meta shapes (vbi_exudyn.schema; engine/result_meta.py, one implementation for both)
+    if len(t_arr):
+        meta["bearings"] = _bearings_meta(model, t_arr, ch)
+    meta["piers"] = pier_meta(t_arr, ch, [(p.name, float(p.spec.height), getattr(p.spec, "capacity", None))
+                                          for p in model._sub.piers] if model._sub is not None else [],
+                              meta.get("hinges") or {})
     meta["vehicle_safety"] = _vehicle_safety(model, t_arr, ch)
+    meta["vehicles"] = {bv.name: {"track_width": float(bv.placement.vehicle.track_width),
+                                  "cog_height": float(bv.placement.vehicle.total_cog_height)} for bv in model._vehicles}
     meta["solver"] = solver_meta(grid, sc.name, {"abs_tol": float(model._settings.timeIntegration.newton.absoluteTolerance),
                                                   "rel_tol": float(model._settings.timeIntegration.newton.relativeTolerance)},
                                  stacklevel=2)

@@ -53,6 +53,7 @@ from ..hooks import StepHooks
 from ...errors import SpecError
 from ...hysteresis import biaxial as hbx
 from ..plasticity import yield_circle
+from ..result_meta import hinge_summary
 from ...specs.three_d_substructure import Pier3DSpec, Support3DSpec
 
 _OV = exu.OutputVariableType
@@ -259,6 +260,20 @@ class BuiltSubstructure3D:
             u.update({f"{k}/ux_rel": "m", f"{k}/uz_rel": "m", f"{k}/uy_rel": "m", f"{k}/normal_force": "N",
                       f"{k}/shear_force": "N", f"{k}/shear_force_z": "N", f"{k}/unseated": "1"})
         return u
+
+    def bearing_springs(self) -> List[Tuple[float, float, Optional[float], Optional[float], Optional[float]]]:
+        """Per bearing (kx, kz, k_stick or None, rubber thickness or None, shear-strain capacity): the
+        elastic shear stiffnesses that store energy (elastomeric; ties and free directions store
+        none), the stick stiffness of a friction bearing, and the rubber data of the planar
+        ``SupportSpec`` fields (``rubber_thickness``, ``shear_strain_capacity``) for the shear strain."""
+        out = []
+        for b in self.bearings:
+            s = b.site.support
+            el = s.kind == "elastomeric"
+            out.append((float(s.kx) if el else 0.0, float(s.kz) if el else 0.0,
+                        float(s.k_stick) if s.kind == "friction" else None,
+                        getattr(s, "rubber_thickness", None), getattr(s, "shear_strain_capacity", None)))
+        return out
 
     def channel_names(self) -> List[str]:
         """Channel names in the order of :meth:`channel_vector`."""
@@ -469,18 +484,14 @@ class BuiltSubstructure3D:
                 h = p.biaxial.history()
                 ty = p.biaxial.law.theta_y
                 for c, d in ((1, "hinge"), (0, "hinge_transverse")):  # history columns: about x, about z
-                    mu = float(np.max(np.abs(h[:, 0, c])) / ty)
-                    per[d] = {"rotation_ductility": mu, "ductility": mu, "residual_rotation": float(h[-1, 2, c]),
-                              "yield_rotation": ty, "dissipated_energy": float(h[-1, 3, c])}
+                    per[d] = hinge_summary(np.max(np.abs(h[:, 0, c])) / ty, h[-1, 2, c], ty, h[-1, 3, c])
             else:
                 hs = self.hinges
                 for d, hn in p.hinge_names.items():
                     law = hs.laws[hs.index(hn)]
                     # residual rotation as in 2D: the committed plastic rotation at the end
-                    per[d] = {"rotation_ductility": hs.rotation_ductility(hn), "ductility": hs.ductility(hn),
-                              "residual_rotation": float(p.hinge_sign * hs.residual_rotation(hn)),
-                              "yield_rotation": float(law.theta_y),
-                              "dissipated_energy": float(hs.dissipated_energy(hn)[-1])}
+                    per[d] = hinge_summary(hs.rotation_ductility(hn), p.hinge_sign * hs.residual_rotation(hn),
+                                           float(law.theta_y), hs.dissipated_energy(hn)[-1])
             dd = dict(per.get("hinge", {}))
             if "hinge_transverse" in per:
                 dd["transverse"] = per["hinge_transverse"]

@@ -214,12 +214,14 @@ def test_safety_metrics_of_handmade_results():
     s = vehicle_safety(res)
     v3, v2 = s["v3"], s["v2"]
     assert v3.dimension == 3 and v3.wheels == ("axle1L", "axle1R", "axle2L", "axle2R")
-    assert v3.lines == {"left": ("axle1L", "axle2L"), "right": ("axle1R", "axle2R")}
+    # "vehicle" (all wheels, the planar line; issue 12: same name for the same concept) and the side lines
+    assert v3.lines == {"vehicle": ("axle1L", "axle1R", "axle2L", "axle2R"), "left": ("axle1L", "axle2L"),
+                        "right": ("axle1R", "axle2R")}
     assert v3.static_load_source == "meta" and v3.static_load["axle1L"] == 10e3
     assert v3.liftoff_duration["axle1L"] == pytest.approx(101 * DT, abs=1e-9)
     assert v3.liftoff_duration["axle2L"] == pytest.approx((151 + 6) * DT, abs=1e-9)
     assert v3.liftoff_events == {"axle1L": 1, "axle1R": 0, "axle2L": 2, "axle2R": 0}
-    assert v3.line_liftoff_duration == pytest.approx({"left": 51 * DT, "right": 0.0}, abs=1e-9)
+    assert v3.line_liftoff_duration == pytest.approx({"vehicle": 0.0, "left": 51 * DT, "right": 0.0}, abs=1e-9)
     assert v3.line_longest_liftoff["left"] == pytest.approx(0.51, abs=1e-9)
     assert v3.unloading_ratio["axle1L"] == 1.0 and v3.unloading_ratio["axle2L"] == 1.0
     assert v3.unloading_ratio["axle1R"] == pytest.approx(0.6, abs=1e-12)

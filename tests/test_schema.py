@@ -173,7 +173,10 @@ def test_bridge_metrics_on_a_spatial_run(run_3d):
     assert m["max_deck_torsion"] == pytest.approx(amax("deck/*/torsion"), rel=1e-12)
     cf = res.names("vehicle/*/axle*/contact_force")
     assert len(cf) == 16  # 4 vehicles x 2 axles x 2 wheels
-    assert m["min_contact_force"] == min(float(res[n].min()) for n in cf)
+    # an axle's contact force is L + R (the planar axle); the single wheel's minimum is spatial-only
+    axle = [res[n] + res[n[:-len("L/contact_force")] + "R/contact_force"] for n in cf if n.endswith("L/contact_force")]
+    assert m["min_contact_force"] == min(float(a.min()) for a in axle)
+    assert m["min_wheel_contact_force"] == min(float(res[n].min()) for n in cf)
     assert m["unseated"] == 0.0 and all(math.isfinite(v) for v in m.values())
 
 

@@ -8,8 +8,9 @@ Channels used (compression-positive contact forces, ``lift_off`` = 1.0 while air
 * 2D vehicles: ``vehicle/<name>/axle<i>/{contact_force,lift_off}``; one wheel line, ``vehicle``
   (all axles airborne at once). Planar models have no roll: the overturning fields are None.
 * 3D vehicles: ``vehicle/<name>/axle<i><L|R>/{contact_force,lift_off[,lateral_slip]}``,
-  ``vehicle/<name>/body/{roll,uz_rel}`` when present (``uz`` when ``uz_rel`` is absent); wheel lines ``left`` (all L wheels) and
-  ``right`` (all R wheels).
+  ``vehicle/<name>/body/{roll,uz_rel}`` when present (``uz`` when ``uz_rel`` is absent); wheel lines
+  ``vehicle`` (all wheels, as 2D), ``left`` (all L wheels) and ``right`` (all R wheels); the tip-over
+  angle from ``Results.meta["vehicles"][name]`` (track width, CoG height; written by 3D runs).
 
 Time convention for durations: the sampled 0/1 lift-off flag is read as piecewise linear, so a
 duration is the trapezoidal integral of the flag. Each airborne sample then owns the time from the
@@ -46,7 +47,8 @@ class VehicleSafety:
     wheels : tuple of str
         ``axle1``, ``axle2`` … (2D) or ``axle1L``, ``axle1R`` … (3D).
     lines : dict str -> tuple of str
-        Wheel lines: ``{'vehicle': all axles}`` (2D) or ``{'left': L wheels, 'right': R wheels}``.
+        Wheel lines: ``'vehicle'`` (all wheels; both dimensions) and in 3D ``'left'`` (L wheels) and
+        ``'right'`` (R wheels).
     static_load : dict wheel -> float
         P_static [N].
     static_load_source : str
@@ -79,7 +81,8 @@ class VehicleSafety:
         Static tip-over angle atan(b / (2 h)) [rad] from track width b and CoG height h; None
         when they are not known.
     overturn_by_liftoff : bool or None
-        A whole side line airborne continuously for longer than ``liftoff_threshold``; None in 2D.
+        A whole side line (``left`` / ``right``) airborne continuously for longer than
+        ``liftoff_threshold``; None in 2D.
     overturn_by_roll : bool or None
         max_roll > tip_over_angle; None when either is unknown.
     overturned : bool or None
@@ -259,12 +262,12 @@ def vehicle_safety(results, *, vehicles=None, liftoff_threshold: float = 0.5,
             iv = airborne_intervals(t, lift[w])
             dur[w] = float(sum(b - a for a, b in iv))
             events[w] = len(iv)
+        # "vehicle": all wheels together (both dimensions); spatial adds the side lines
+        lines = {"vehicle": tuple(wheels)}
         if dim == 3:
-            lines = {"left": tuple(w for w in wheels if w.endswith("L")),
+            sides = {"left": tuple(w for w in wheels if w.endswith("L")),
                      "right": tuple(w for w in wheels if w.endswith("R"))}
-            lines = {k: v for k, v in lines.items() if v}
-        else:
-            lines = {"vehicle": tuple(wheels)}
+            lines.update({k: v for k, v in sides.items() if v})
         line_dur, line_long = {}, {}
         for ln, ws in lines.items():
             flag = np.all([lift[w] > 0.5 for w in ws], axis=0).astype(float)
@@ -289,7 +292,7 @@ def vehicle_safety(results, *, vehicles=None, liftoff_threshold: float = 0.5,
             h = check_positive(f"meta.vehicles[{name}].cog_height", mv["cog_height"])
         tip = math.atan(b / (2.0 * h)) if (b is not None and h is not None) else None
         if dim == 3:
-            by_lift = any(line_long[ln] > liftoff_threshold for ln in lines)
+            by_lift = any(line_long[ln] > liftoff_threshold for ln in lines if ln != "vehicle")
             by_roll = (max_roll > tip) if (max_roll is not None and tip is not None) else None
             crit = [c for c in (by_lift, by_roll) if c is not None]
             over = (any(crit) if criterion == "any" else all(crit)) if crit else None

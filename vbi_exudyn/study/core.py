@@ -27,8 +27,11 @@ from .metrics import VALIDITY_COLUMNS, validity_columns
 from .store import StudyStore, atomic_write_bytes, jsonable
 
 #: channels stored per run by default (the rest is kept only as min/max/absmax in the summary)
+#: channels stored per run by default; the spatial-only patterns (vbi_exudyn.schema: the transverse
+#: hinge, z displacements) match nothing in a planar run
 DEFAULT_CHANNELS = ("pier/*/top/ux_rel", "pier/*/hinge/rotation", "pier/*/hinge/moment", "bearing/*/ux_rel",
-                    "ground/*/ax")
+                    "ground/*/ax", "pier/*/top/uz_rel", "pier/*/hinge_transverse/rotation",
+                    "pier/*/hinge_transverse/moment", "bearing/*/uz_rel", "ground/*/az")
 EXECUTORS = ("local", "dask")
 RESERVED_COLUMNS = ("key", "status", "wall_time", "error") + VALIDITY_COLUMNS
 

@@ -102,7 +102,11 @@ def bridge_metrics(results, params: Optional[Mapping] = None, *, pier_height: Op
         ``max_bearing_disp``, ``unseated`` (1.0/0.0), ``n_unseated``, ``max_deck_uy`` (deck deflection relative to the supports,
         ``deck/*/uy_rel``; ``uy`` where the ground does not move), ``max_deck_uy_abs`` (absolute ``uy``,
         ground motion included), ``max_deck_ay``,
-        and for vehicles ``min_contact_force``, ``lift_off`` (1.0/0.0).
+        and for vehicles ``min_contact_force`` (of an axle: a spatial axle's left + right wheels),
+        ``lift_off`` (1.0/0.0; any wheel); spatial runs add ``min_wheel_contact_force`` (one wheel)
+        and, for piers with a capacity, ``displacement_ductility_transverse_<pier>`` and
+        ``residual_plastic_drift_z`` (``max_displacement_ductility`` and ``damage_level`` then cover
+        both planes; ``max_drift_z`` comes from the piers' own heights).
     """
     m = {}
     h = pier_height if pier_height is not None else (params or {}).get("pier_height")
@@ -144,6 +148,18 @@ def bridge_metrics(results, params: Optional[Mapping] = None, *, pier_height: Op
         m["max_drift"] = max(float(d["drift_max"]) for d in piers.values())
         m["residual_plastic_drift"] = max(abs(float(d["residual_drift"])) for d in piers.values())
         m["damage_level"] = float(max(DAMAGE_STATES.index(d["damage_state"]) for d in piers.values()))
+        # spatial runs: the transverse plane with the same keys (vbi_exudyn.schema); the worst
+        # ductility and damage level cover both planes, the drifts stay per plane
+        tr = {p: d["transverse"] for p, d in piers.items() if isinstance(d.get("transverse"), dict)}
+        if tr:
+            for p, d in tr.items():
+                m[f"displacement_ductility_transverse_{p}"] = float(d["displacement_ductility"])
+            m["max_displacement_ductility"] = max(m["max_displacement_ductility"],
+                                                  max(float(d["displacement_ductility"]) for d in tr.values()))
+            m["max_drift_z"] = max(float(d["drift_max"]) for d in tr.values())
+            m["residual_plastic_drift_z"] = max(abs(float(d["residual_drift"])) for d in tr.values())
+            m["damage_level"] = max(m["damage_level"],
+                                    float(max(DAMAGE_STATES.index(d["damage_state"]) for d in tr.values())))
     m["max_bearing_disp"] = max((float(np.max(np.abs(results[n]))) for n in results.names("bearing/*/ux_rel")),
                                 default=math.nan)
     bz = results.names("bearing/*/uz_rel")  # spatial runs only
@@ -164,7 +180,16 @@ def bridge_metrics(results, params: Optional[Mapping] = None, *, pier_height: Op
         m["max_deck_torsion"] = max(float(np.max(np.abs(results[n]))) for n in results.names("deck/*/torsion"))
     cf = results.names("vehicle/*/axle*/contact_force")
     if cf:
-        m["min_contact_force"] = min(float(np.min(results[n])) for n in cf)
+        # the axle's contact force: a planar axle is one wheel line, a spatial axle the sum of its
+        # left and right wheels (vbi_exudyn.schema); spatial runs add the single wheel's minimum
+        axles = {}
+        for n in cf:
+            _, v, w, _ = n.split("/")
+            axles.setdefault((v, w.rstrip("LR")), []).append(n)
+        m["min_contact_force"] = min(float(np.min(results[ns[0]] if len(ns) == 1 else sum(results[n] for n in ns)))
+                                     for ns in axles.values())
+        if any(len(ns) > 1 for ns in axles.values()):
+            m["min_wheel_contact_force"] = min(float(np.min(results[n])) for n in cf)
         m["lift_off"] = 1.0 if any(np.any(results[n] > 0) for n in results.names("vehicle/*/axle*/lift_off")) else 0.0
     return m
 

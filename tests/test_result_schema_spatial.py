@@ -153,13 +153,19 @@ def _same_shape(a, b, path):
             _same_shape(v, b[k], f"{path}/{k}")
 
 
-@pytest.mark.slow
-def test_spatial_run_has_every_planar_channel_and_meta_shape(pair):
+@pytest.fixture(scope="module")
+def planar_short():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return _simulate(scenario("planar", "viaduct", duration=1.5))
+
+
+def test_spatial_run_has_every_planar_channel_and_meta_shape(planar_short, spatial_3c):
     """Every channel pattern the planar viaduct run records, the spatial run of the same bridge records
     too (bearing dissipated energy included); meta["hinges"], ["piers"], ["bearings"] have the planar
     keys (spatial adds the transverse entries and displacement_max_z); meta["vehicles"] names the data
     vehicle_safety needs for the tip-over angle."""
-    r2, r3 = pair
+    r2, (sc3, r3) = planar_short, spatial_3c
     p2, p3 = _patterns(r2), _patterns(r3)
     assert None not in p2 and None not in p3
     assert p2 <= p3, f"planar patterns missing in the spatial run: {sorted(p2 - p3)}"
@@ -174,7 +180,7 @@ def test_spatial_run_has_every_planar_channel_and_meta_shape(pair):
         _same_shape(b2["P1"], b3[nm], f"meta[bearings][{nm}]")
         assert b3[nm]["displacement_max_z"] == pytest.approx(np.abs(r3[f"bearing/{nm}/uz_rel"]).max(), rel=1e-12)
         assert b3[nm]["dissipated_energy"] == r3[f"bearing/{nm}/dissipated_energy"][-1]
-    v3 = scenario("spatial", "viaduct").vehicles[0].vehicle
+    v3 = sc3.vehicles[0].vehicle
     assert r3.meta["vehicles"]["t0"] == {"track_width": 2.0, "cog_height": v3.total_cog_height}
 
 
@@ -359,6 +365,30 @@ def test_run_grid_on_spatial_runs_with_resume(tmp_path):
     assert StudyStore(tmp_path).read_records()["s1.0"]["metrics"]["max_ductility"] == row.loc["s1.0", "max_ductility"]
 
 
+@pytest.mark.slow
+def test_dask_gives_the_local_table_on_spatial_runs(tmp_path):
+    """The same two spatial runs on a Dask LocalCluster (2 workers): the table equals the local
+    processes' (deterministic runs: exact), and the stored channels too."""
+    import pandas as pd
+
+    from vbi_exudyn.study import Run, run_grid
+    from vbi_exudyn.study.core import ScriptFunction
+    from vbi_exudyn.study.metrics import default_summarize
+    from vbi_exudyn.study.store import load_run
+
+    runs = [Run(key=f"s{s}", params={"duration": 0.2, "scale": s, "pier_height": 10.0}) for s in (0.5, 1.0)]
+    build = ScriptFunction(os.path.abspath(__file__), "build_run", "_rss_test_build")
+    local = run_grid(runs, build, default_summarize, tmp_path / "local", workers=2, progress=False)
+    dask = run_grid(runs, build, default_summarize, tmp_path / "dask", executor="dask", workers=2, progress=False)
+    assert list(dask["status"]) == ["ok", "ok"]
+    cols = [c for c in local.columns if c != "wall_time"]
+    pd.testing.assert_frame_equal(local[cols].reset_index(drop=True), dask[cols].reset_index(drop=True))
+    a, b = load_run(tmp_path / "local", "s1.0"), load_run(tmp_path / "dask", "s1.0")
+    assert a.names("pier/*/hinge_transverse/moment")
+    for n in a.channels:
+        np.testing.assert_array_equal(a[n], b[n])
+
+
 def test_cli_runs_the_spatial_study(tmp_path, capsys):
     """`vbi-exudyn study models/studies/transverse_traffic.py --quick` (the spatial study through the
     study runner) and its resume."""
@@ -373,3 +403,26 @@ def test_cli_runs_the_spatial_study(tmp_path, capsys):
     assert "max_ductility" in text.splitlines()[0] and "P1_hinge_transverse_ductility" in text.splitlines()[0]
     assert cli_main(["study", script, "--quick", "--out", str(out), "--resume", "--no-progress"]) == 0
     assert "2 already finished, 0 to run" in (out / "runs_grid" / "study.log").read_text()
+
+
+def test_cli_run_reports_both_planes_of_a_spatial_pier(tmp_path, capsys):
+    """`vbi-exudyn run` on a model script building the spatial viaduct with pier capacities: the pier
+    lines of both planes (meta["piers"], as planar runs print them), the stored results load back."""
+    from vbi_exudyn.cli import main as cli_main
+
+    script = tmp_path / "spatial_viaduct.py"
+    script.write_text(
+        "import importlib.util, warnings\n"
+        f"_s = importlib.util.spec_from_file_location('_rss_script', {os.path.abspath(__file__)!r})\n"
+        "_m = importlib.util.module_from_spec(_s)\n_s.loader.exec_module(_m)\n"
+        "PARAMETERS = {'duration': 0.3}\n\n\n"
+        "def build(*, duration):\n"
+        "    with warnings.catch_warnings():\n"
+        "        warnings.simplefilter('ignore')\n"
+        "        return _m.scenario('spatial', 'viaduct', duration=duration, transverse=True)\n")
+    rc = cli_main(["run", str(script), "--out", str(tmp_path / "out")])
+    text = capsys.readouterr().out
+    assert rc == 0, text
+    assert "pier P1: drift" in text and "pier P1/transverse: drift" in text and "hinge P2/transverse" in text
+    back = vx.Results.load(tmp_path / "out")
+    assert back.names("bearing/*/dissipated_energy")

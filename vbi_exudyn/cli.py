@@ -394,14 +394,18 @@ def pier_lines(res) -> list:
     """One line per pier with a capacity (``meta["piers"]``): drift, displacement ductility against the
     allowable one, residual drift and the damage state."""
     out = []
-    for name, p in res.meta.get("piers", {}).items():
-        try:
-            out.append(f"pier {name}: drift {100 * p['drift_max']:.2f} % (yield {100 * p['drift_yield']:.2f} %, "
-                       f"ultimate {100 * p['drift_ultimate']:.2f} %), displacement ductility "
-                       f"{p['displacement_ductility']:.2f} (allowable {p['allowable_ductility']:.2f}), residual drift "
-                       f"{100 * p['residual_drift']:.3f} %, damage state {p['damage_state']}")
-        except (KeyError, TypeError):  # a partial entry (e.g. a result written by an older version)
-            continue
+    for name, pier in res.meta.get("piers", {}).items():
+        # the longitudinal plane (2D and 3D), and in 3D the transverse one (vbi_exudyn.schema)
+        planes = [(name, pier)] + ([(f"{name}/transverse", pier["transverse"])]
+                                   if isinstance(pier, dict) and isinstance(pier.get("transverse"), dict) else [])
+        for label, p in planes:
+            try:
+                out.append(f"pier {label}: drift {100 * p['drift_max']:.2f} % (yield {100 * p['drift_yield']:.2f} %, "
+                           f"ultimate {100 * p['drift_ultimate']:.2f} %), displacement ductility "
+                           f"{p['displacement_ductility']:.2f} (allowable {p['allowable_ductility']:.2f}), residual drift "
+                           f"{100 * p['residual_drift']:.3f} %, damage state {p['damage_state']}")
+            except (KeyError, TypeError):  # a partial entry (e.g. a result written by an older version)
+                continue
     return out
 
 

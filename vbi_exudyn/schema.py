@@ -40,24 +40,49 @@ Names
 
 ``meta``
 --------
+One implementation of the summaries for both dimensions: :mod:`vbi_exudyn.engine.result_meta`.
+
 * ``hinges[<pier>]``: the longitudinal-plane hinge's ``rotation_ductility`` (max |theta| /
   theta_y; alias ``ductility``), ``residual_rotation`` (committed plastic rotation at the end),
   ``yield_rotation``, ``dissipated_energy``. Spatial runs add ``hinges[<pier>]["transverse"]``
   with the same keys for the transverse hinge and, for a coupled ``CircularBilinear`` hinge,
   ``resultant_ductility`` and ``total_dissipated_energy``. A spatial pier without a
   longitudinal-plane law has only the ``transverse`` entry.
+* ``piers[<pier>]`` (piers with a ``capacity``): ``drift_max``, ``drift_yield/allowable/ultimate``,
+  ``displacement_ductility``, ``allowable_ductility``, ``rotation_ductility``,
+  ``residual_plastic_rotation``, ``residual_drift``, ``damage_state`` and the first times, for the
+  longitudinal plane (``pier/<p>/top/ux_rel``, ``pier/<p>/hinge``); spatial runs add
+  ``piers[<pier>]["transverse"]`` with the same keys for the transverse plane
+  (``top/uz_rel``, ``hinge_transverse``; the same capacity; ``residual_drift`` = +theta_p there,
+  a positive rotation about x moving the top towards +z).
 * ``unseated_bearings`` (list of names), ``bearings[<name>]`` (``displacement_max`` = max
-  |ux_rel|, ``unseated``, ``time_unseated``, ``dissipated_energy``, ``shear_strain_max``,
-  ``shear_strain_capacity``, ``time_capacity_exceeded``; spatial: ``displacement_max_z`` too,
-  ``dissipated_energy`` only for friction bearings (None otherwise: not computed in 3D), no rubber
-  strain (None)), ``validity`` / ``valid`` / ``model_limits`` (:mod:`vbi_exudyn.validity`),
-  ``static_wheel_loads`` (spatial), ``piers`` (planar, piers with a capacity), ``friction``
-  (spatial: max / residual slip and dissipated energy of friction bearings), ``vehicle_safety``
-  (spatial), ``energy`` (planar, opt-in), and the solver statistics (``steps``, ``wall_time_s``,
-  ``newton_iterations``, ``jacobian_updates``, ``python_callback_s``, ...).
+  |ux_rel|, ``unseated``, ``time_unseated``, ``dissipated_energy`` (the channel's last value),
+  ``shear_strain_max``, ``shear_strain_capacity``, ``time_capacity_exceeded`` (rubber bearings,
+  None otherwise); spatial: ``displacement_max_z`` too), ``validity`` / ``valid`` /
+  ``model_limits`` (:mod:`vbi_exudyn.validity`), ``static_wheel_loads`` (spatial), ``friction``
+  (spatial: max / residual slip and the committed work of friction bearings), ``vehicle_safety``
+  and ``vehicles`` (spatial: ``track_width``, ``cog_height`` for the tip-over angle of
+  :func:`vbi_exudyn.vehicle_safety.vehicle_safety`), ``energy`` (planar, opt-in), and the solver
+  statistics (``steps``, ``wall_time_s``, ``newton_iterations``, ``jacobian_updates``,
+  ``python_callback_s``, ...).
 
-Not (yet) in the spatial schema: ``bearing/<b>/dissipated_energy`` and ``shear_strain``,
-``energy/*``, ``meta["piers"]`` (no pier capacities in 3D), moving-force channels.
+Bearings
+--------
+``bearing/<b>/dissipated_energy`` is the work of the bearing's own horizontal force (trapezoidal
+rule over the recorded samples) minus its stored energy, in both dimensions (spatial: both
+horizontal directions). ``bearing/<b>/shear_strain`` (rubber bearings: a ``rubber_thickness``) is
+|ux_rel| / t_r in a planar run and the resultant |(ux_rel, uz_rel)| / t_r in a spatial one
+(EN 1337-3:2005 5.3.3.3).
+
+Post-processing
+---------------
+:func:`vbi_exudyn.study.metrics.bridge_metrics`, :func:`vbi_exudyn.vehicle_safety.vehicle_safety`
+and :func:`vbi_exudyn.comfort.comfort` give the planar keys on spatial runs, plus spatial-only ones
+(``*_transverse_*``, ``*_z``, ``min_wheel_contact_force``, the ``left`` / ``right`` wheel lines, the
+``z`` comfort axis). ``min_contact_force`` is an axle's (spatial: L + R); the ``vehicle`` wheel
+line is all wheels in both dimensions.
+
+Not (yet) in the spatial schema: ``energy/*``, moving-force channels.
 """
 from __future__ import annotations
 

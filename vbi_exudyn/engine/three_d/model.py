@@ -468,8 +468,7 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
     if model._sub is not None:
         meta.update(model._sub.meta())
     # the planar meta shapes (vbi_exudyn.schema; engine/result_meta.py, one implementation for both)
-    if len(t_arr):
-        meta["bearings"] = _bearings_meta(model, t_arr, ch)
+    meta["bearings"] = _bearings_meta(model, t_arr, ch)
     meta["piers"] = pier_meta(t_arr, ch, [(p.name, float(p.spec.height), getattr(p.spec, "capacity", None))
                                           for p in model._sub.piers] if model._sub is not None else [],
                               meta.get("hinges") or {})

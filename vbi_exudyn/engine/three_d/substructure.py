@@ -227,7 +227,6 @@ class BuiltSubstructure3D:
         n = len(bearings)
         self.unseated = np.zeros(n, dtype=bool)
         self._t_unseated = np.full(n, np.inf)  # first time past the seat [s]
-        self._max_rel = np.zeros((n, 2))
         self._max_slip = np.zeros(len(fr))
         self._names = None
         self._static_forces = None  # (shear, normal) of the static stage, see after_static
@@ -404,7 +403,6 @@ class BuiltSubstructure3D:
                     b = p.biaxial
                     b.commit(b.sign * q[p.ltg[list(b.coords)]], t)
         hr = np.abs(d[:, [0, 2]])
-        self._max_rel = np.maximum(self._max_rel, hr)
         now = np.any(hr > self._seat, axis=1)
         self._t_unseated[now & ~self.unseated] = t
         self.unseated |= now
@@ -473,10 +471,8 @@ class BuiltSubstructure3D:
         committed plastic rotation at the end, as in 2D), ``yield_rotation``, ``dissipated_energy``; the
         transverse hinge (moment about x) has the same keys in ``hinges[pier]["transverse"]``; a coupled
         hinge adds ``resultant_ductility`` and ``total_dissipated_energy``. ``unseated_bearings``;
-        ``bearings[name]`` with the 2D keys (``displacement_max`` = max |ux_rel|, ``unseated``,
-        ``time_unseated``, ``dissipated_energy`` for friction bearings, None otherwise (not computed
-        in 3D), ``shear_strain_*`` None: no rubber thickness in 3D) plus ``displacement_max_z``;
-        ``friction`` (max and residual slip, dissipated energy)."""
+        ``friction`` (max and residual slip, committed dissipated work). ``meta["bearings"]`` is the
+        model's, from the recorded channels (engine/three_d/model.py, the planar shape)."""
         hinges = {}
         for p in self.piers:
             per = {}
@@ -503,19 +499,9 @@ class BuiltSubstructure3D:
         for j, b in enumerate(self._friction):
             fr[b.site.name] = {"max_slip": float(self._max_slip[j]), "residual_slip": self.friction_state.slip[j].tolist(),
                                "dissipated_energy": float(self.friction_state.work[j])}
-        bearings = {}
-        for i, b in enumerate(self.bearings):
-            t_un = self._t_unseated[i]
-            bearings[b.site.name] = {"shear_strain_max": None, "shear_strain_capacity": None,
-                                     "time_capacity_exceeded": None,
-                                     "dissipated_energy": fr[b.site.name]["dissipated_energy"] if b.site.name in fr else None,
-                                     "displacement_max": float(self._max_rel[i, 0]),
-                                     "displacement_max_z": float(self._max_rel[i, 1]),
-                                     "unseated": bool(self.unseated[i]),
-                                     "time_unseated": float(t_un) if np.isfinite(t_un) else None}
         return {"hinges": hinges,
                 "unseated_bearings": [b.site.name for b, u in zip(self.bearings, self.unseated) if u],
-                "bearings": bearings, "friction": fr}
+                "friction": fr}
 
 
 # ---------------------------------------------------------------------------- builders

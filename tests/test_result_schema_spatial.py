@@ -426,3 +426,28 @@ def test_cli_run_reports_both_planes_of_a_spatial_pier(tmp_path, capsys):
     assert "pier P1: drift" in text and "pier P1/transverse: drift" in text and "hinge P2/transverse" in text
     back = vx.Results.load(tmp_path / "out")
     assert back.names("bearing/*/dissipated_energy")
+
+
+def test_pier_meta_planes_in_bridge_metrics_and_validity():
+    """Hand-made meta["piers"] in the spatial shape: bridge_metrics takes the worst displacement
+    ductility and damage level over both planes, keeps the drifts per plane; validity flags a pier
+    beyond its ultimate drift in the transverse plane by the plane's name (exact values)."""
+    from vbi_exudyn.results import Results
+    from vbi_exudyn.study.metrics import bridge_metrics
+    from vbi_exudyn.validity import validity_entries
+
+    t = np.linspace(0.0, 1.0, 11)
+    lon = {"drift_max": 0.01, "drift_yield": 0.005, "drift_ultimate": 0.03, "displacement_ductility": 2.0,
+           "allowable_ductility": 3.0, "residual_drift": -0.001, "damage_state": "yielded", "time_beyond_ultimate": None}
+    tr = {**lon, "drift_max": 0.04, "displacement_ductility": 8.0, "residual_drift": 0.002,
+          "damage_state": "beyond_ultimate", "time_beyond_ultimate": 0.7}
+    meta = {"piers": {"P1": {**lon, "transverse": tr}}}
+    ch = {"pier/P1/top/ux_rel": 0.1 * t, "pier/P1/top/uz_rel": 0.4 * t}
+    m = bridge_metrics(Results(time=t, channels=ch, meta=meta), pier_height=10.0)
+    assert m["displacement_ductility_P1"] == 2.0 and m["displacement_ductility_transverse_P1"] == 8.0
+    assert m["max_displacement_ductility"] == 8.0 and m["damage_level"] == 3.0
+    assert m["max_drift"] == 0.01 and m["max_drift_z"] == 0.04
+    assert m["residual_plastic_drift"] == 0.001 and m["residual_plastic_drift_z"] == 0.002
+    e = [x for x in validity_entries(t, ch, meta) if x["kind"] == "pier_beyond_ultimate"]
+    assert len(e) == 1 and e[0]["where"] == "pier/P1/transverse" and e[0]["time"] == 0.7
+    assert e[0]["value"] == 0.04 and e[0]["limit"] == 0.03

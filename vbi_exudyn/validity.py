@@ -99,18 +99,22 @@ def validity_entries(time, channels: Dict[str, np.ndarray], meta: dict,
                              if meta.get("stopped") == "unseated" else
                              "; the deck is unsupported there: the response after that time is not physical")))
     # (b) capacities written by the pier / bearing checks, when present
-    for name, d in _items(meta, "piers"):
-        if not isinstance(d, dict):
+    for pier, entry in _items(meta, "piers"):
+        if not isinstance(entry, dict):
             continue
-        dm, du = _num(d, "drift_max"), _num(d, "drift_ultimate")
-        state = str(d.get("damage_state", "")).lower()
-        beyond = (dm is not None and du is not None and dm > du) or "beyond ultimate" in state or "beyond_ultimate" in state
-        if beyond:
-            tt = _num(d, "time_beyond_ultimate")
-            out.append(_entry("pier_beyond_ultimate", f"pier/{name}", tt, dm, du,
-                              f"pier {name}: drift {100 * dm:.2f} % beyond its ultimate drift "
-                              f"{100 * du:.2f} %" if dm is not None and du is not None else
-                              f"pier {name}: damage state {d.get('damage_state')!r}"))
+        # the longitudinal plane (2D and 3D) and a spatial run's transverse plane (vbi_exudyn.schema)
+        planes = [(pier, entry)] + ([(f"{pier}/transverse", entry["transverse"])]
+                                    if isinstance(entry.get("transverse"), dict) else [])
+        for name, d in planes:
+            dm, du = _num(d, "drift_max"), _num(d, "drift_ultimate")
+            state = str(d.get("damage_state", "")).lower()
+            beyond = (dm is not None and du is not None and dm > du) or "beyond ultimate" in state or "beyond_ultimate" in state
+            if beyond:
+                tt = _num(d, "time_beyond_ultimate")
+                out.append(_entry("pier_beyond_ultimate", f"pier/{name}", tt, dm, du,
+                                  f"pier {name}: drift {100 * dm:.2f} % beyond its ultimate drift "
+                                  f"{100 * du:.2f} %" if dm is not None and du is not None else
+                                  f"pier {name}: damage state {d.get('damage_state')!r}"))
     for name, d in _items(meta, "bearings"):
         if not isinstance(d, dict):
             continue

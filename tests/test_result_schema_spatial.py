@@ -451,3 +451,39 @@ def test_pier_meta_planes_in_bridge_metrics_and_validity():
     e = [x for x in validity_entries(t, ch, meta) if x["kind"] == "pier_beyond_ultimate"]
     assert len(e) == 1 and e[0]["where"] == "pier/P1/transverse" and e[0]["time"] == 0.7
     assert e[0]["value"] == 0.04 and e[0]["limit"] == 0.03
+
+
+def _axis_supports(space, seat):
+    """The deck of tests/test_3d_vs_2d.py (3 x 30 m, pinned at the first line, rollers elsewhere; the
+    rollers with a seat of ``seat`` m), bridge alone under the JRA L2 horizontal + vertical records."""
+    E, I, A, M = 2.05e11, 1.0, 0.5, 12000.0
+    sup = tuple(vx.pinned() if i == 0 else vx.roller(seat_length=seat) for i in range(4))
+    gh, gv = default_record("horizontal"), default_record("vertical")
+    if space == "planar":
+        d = vx.DeckSpec(spans=(30.0,) * 3, EI=E * I, EA=E * A, mass_per_length=M, damping_ratio=0.02,
+                        elements_per_span=10, supports=sup)
+        return vx.Scenario(deck=d, duration=2.0, dt=2e-3, excitation=vx.Excitation.uniform(longitudinal=gh, vertical=gv))
+    d = vx.Deck3DSpec(spans=(30.0,) * 3, EI_vertical=E * I, EI_lateral=5 * E, GJ=8e10, EA=E * A, mass_per_length=M,
+                      torsional_inertia=1.2e5, width=12.0, lanes=(vx.Lane(name="C", offset_z=0.0),), damping_ratio=0.02,
+                      elements_per_span=20, supports=sup)
+    return vx.Scenario3D(deck=d, duration=2.0, dt=2e-3, excitation=vx.Excitation3D.uniform(longitudinal=gh, vertical=gv))
+
+
+def test_deck_axis_supports_record_the_planar_bearing_channels_and_unseating():
+    """A spatial deck on deck-axis supports (no substructure) records every planar bearing channel
+    (unseated included) and meta["bearings"] / ["unseated_bearings"]: with a 1 mm roller seat the last
+    roller passes it at the planar model's time (the planar run then stops; the spatial one flags and
+    goes on), and its displacement up to then is the planar one. Measured: the same step (1.554 s),
+    bearing ux_rel peaks within 4.2e-5 (tolerance 2e-4)."""
+    r2, r3 = _simulate(_axis_supports("planar", 1e-3)), _simulate(_axis_supports("spatial", 1e-3))
+    assert _patterns(r2) <= _patterns(r3)
+    assert r2.meta["stopped"] == "unseated" and r2.meta["unseated_bearings"] == ["s3"]
+    b2, b3 = r2.meta["bearings"]["s3"], r3.meta["bearings"]["s3"]
+    assert b3["unseated"] and b3["time_unseated"] == pytest.approx(b2["time_unseated"], abs=1e-9)
+    assert "s3" in r3.meta["unseated_bearings"] and "unseated" in {e["kind"] for e in r3.meta["validity"]}
+    n = len(r2.time)
+    u3 = r3["bearing/s3/unseated"]
+    assert u3[r3.time < b2["time_unseated"] - 1e-9].max() == 0.0 and u3[-1] == 1.0
+    for b in ("s1", "s2", "s3"):
+        a, c = np.abs(r2[f"bearing/{b}/ux_rel"]).max(), np.abs(r3[f"bearing/{b}/ux_rel"][:n]).max()
+        assert c == pytest.approx(a, rel=2e-4), b

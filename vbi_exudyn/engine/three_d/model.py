@@ -274,6 +274,14 @@ def _make_recorder(model: CompiledModel3D) -> Recorder:
         rec.computed([f"bearing/{nm}/normal_force" for nm in sup.names] + [f"bearing/{nm}/shear_force" for nm in sup.names]
                      + [f"bearing/{nm}/shear_force_z" for nm in sup.names], ["N"] * (3 * len(sup.names)), support_forces)
         _bearing_energy_channels(model, rec, sup.names, _core_bearing_springs(sc.deck))
+        seats = np.array([s.seat_length if s.seat_length is not None else np.inf for s in sc.deck.supports])
+
+        def unseated(ch):
+            # as the planar bearings: 1 from the first time |ux_rel| passed the seat length (latched)
+            u = np.stack([ch[f"bearing/{nm}/ux_rel"] for nm in sup.names], axis=1)
+            return list(np.maximum.accumulate(np.abs(u) > seats, axis=0).astype(float).T)
+
+        rec.derived([f"bearing/{nm}/unseated" for nm in sup.names], ["1"] * len(sup.names), unseated)
     if model._sub is not None:
         cu = model._sub.channel_units()
         names = model._sub.channel_names()
@@ -370,7 +378,7 @@ def _bearings_meta(model: CompiledModel3D, t_arr, ch) -> dict:
     """``meta["bearings"]`` in the planar shape (:func:`..result_meta.bearing_meta`) plus the spatial
     ``displacement_max_z`` = max |uz_rel|."""
     h = getattr(model, "_bearing_histories", None)
-    if h is None:
+    if h is None or len(t_arr) == 0:
         return {}
     names = h["names"]
     n = len(names)
@@ -378,8 +386,9 @@ def _bearings_meta(model: CompiledModel3D, t_arr, ch) -> dict:
     if sub is not None:
         flags = np.stack([ch[f"bearing/{nm}/unseated"] for nm in names], axis=1) > 0.5
         unseated, t_un = sub.unseated, sub._t_unseated
-    else:  # deck-axis supports: no seat
-        flags, unseated, t_un = np.zeros(h["ux"].shape, dtype=bool), np.zeros(n, dtype=bool), np.full(n, np.inf)
+    else:  # deck-axis supports: the latched seat flags (first times from them)
+        flags = np.stack([ch[f"bearing/{nm}/unseated"] for nm in names], axis=1) > 0.5
+        unseated, t_un = flags[-1], np.full(n, np.inf)
     extra = {nm: {"displacement_max_z": float(np.abs(h["uz"][:, k]).max())} for k, nm in enumerate(names)}
     return bearing_meta(t_arr, names, h["ux"], h["dissipated"], flags, unseated, t_un, h["gamma"], h["capacity"],
                         extra=extra)
@@ -469,6 +478,8 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
         meta.update(model._sub.meta())
     # the planar meta shapes (vbi_exudyn.schema; engine/result_meta.py, one implementation for both)
     meta["bearings"] = _bearings_meta(model, t_arr, ch)
+    if model._sub is None:
+        meta["unseated_bearings"] = [nm for nm, d in meta["bearings"].items() if d["unseated"]]
     meta["piers"] = pier_meta(t_arr, ch, [(p.name, float(p.spec.height), getattr(p.spec, "capacity", None))
                                           for p in model._sub.piers] if model._sub is not None else [],
                               meta.get("hinges") or {})
@@ -485,7 +496,8 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
 
     sub = model._sub
     _attach_validity(res, pier_heights={p.name: float(p.spec.height) for p in sub.piers} if sub is not None else {},
-                     seat_lengths={b.site.name: b.site.support.seat_length for b in sub.bearings} if sub is not None else {})
+                     seat_lengths={b.site.name: b.site.support.seat_length for b in sub.bearings} if sub is not None else
+                     {nm: s.seat_length for nm, s in zip(model._supports.names, sc.deck.supports)} if model._supports is not None else {})
     if not finished:
         # why: Exudyn's solver state after the failed step, named after the model's items
         from ..failure import diagnose

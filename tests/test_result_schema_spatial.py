@@ -487,3 +487,8 @@ def test_deck_axis_supports_record_the_planar_bearing_channels_and_unseating():
     for b in ("s1", "s2", "s3"):
         a, c = np.abs(r2[f"bearing/{b}/ux_rel"]).max(), np.abs(r3[f"bearing/{b}/ux_rel"][:n]).max()
         assert c == pytest.approx(a, rel=2e-4), b
+    # ties and free rollers dissipate nothing (constraint forces of 5 MN on displacements ~1e-17 m;
+    # measured <= 8e-11 J planar, 5e-15 J spatial)
+    for b in ("s0", "s1"):
+        assert np.abs(r2[f"bearing/{b}/dissipated_energy"]).max() < 1e-6
+        assert np.abs(r3[f"bearing/{b}/dissipated_energy"]).max() < 1e-6

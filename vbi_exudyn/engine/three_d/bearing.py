@@ -29,6 +29,8 @@ class BearingLaw:
     k_stick: float = 0.0
     seat_length: Optional[float] = None
     seat_width: Optional[float] = None
+    rubber_thickness: Optional[float] = None  # [m] total rubber of a rubber bearing (shear strain)
+    shear_strain_capacity: Optional[float] = None
 
     @property
     def vertical_rigid(self) -> bool:
@@ -45,7 +47,8 @@ def bearing_law(s, n: int = 1, *, dead_load: float = 0.0) -> BearingLaw:
     (k_stick = mu N_dead / delta, as in the planar model)."""
     tr = s.transverse_kind
     kz, cz = s.transverse_spring
-    common = dict(ky=s.ky / n, cy=s.cy / n, seat_length=s.seat_length, seat_width=s.seat_width)
+    common = dict(ky=s.ky / n, cy=s.cy / n, seat_length=s.seat_length, seat_width=s.seat_width,
+                  rubber_thickness=s.rubber_thickness, shear_strain_capacity=s.shear_strain_capacity)
     if s.kind == "friction":
         k = s.k_stick if s.k_stick > 0 else s.mu * dead_load / s.stick_displacement
         return BearingLaw(kind="friction", x_tied=False, z_tied=tr == "fixed", mu=s.mu, k_stick=k / n, **common)

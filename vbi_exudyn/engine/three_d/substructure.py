@@ -53,6 +53,7 @@ from ..hooks import StepHooks
 from ...errors import SpecError
 from ...hysteresis import biaxial as hbx
 from ..plasticity import yield_circle
+from ..result_meta import hinge_summary
 from ...specs.pier import PierSpec
 from .bearing import BearingLaw
 
@@ -227,7 +228,6 @@ class BuiltSubstructure3D:
         n = len(bearings)
         self.unseated = np.zeros(n, dtype=bool)
         self._t_unseated = np.full(n, np.inf)  # first time past the seat [s]
-        self._max_rel = np.zeros((n, 2))
         self._max_slip = np.zeros(len(fr))
         self._names = None
         self._static_forces = None  # (shear, normal) of the static stage, see after_static
@@ -260,6 +260,20 @@ class BuiltSubstructure3D:
             u.update({f"{k}/ux_rel": "m", f"{k}/uz_rel": "m", f"{k}/uy_rel": "m", f"{k}/normal_force": "N",
                       f"{k}/shear_force": "N", f"{k}/shear_force_z": "N", f"{k}/unseated": "1"})
         return u
+
+    def bearing_springs(self) -> List[Tuple[float, float, Optional[float], Optional[float], Optional[float]]]:
+        """Per bearing (kx, kz, k_stick or None, rubber thickness or None, shear-strain capacity): the
+        elastic shear stiffnesses that store energy (elastomeric; ties and free directions store
+        none), the stick stiffness of a friction bearing, and the rubber data of the planar
+        ``SupportSpec`` fields (``rubber_thickness``, ``shear_strain_capacity``) for the shear strain."""
+        out = []
+        for b in self.bearings:
+            s = b.site.support
+            el = s.kind == "elastomeric"
+            out.append((float(s.kx) if el else 0.0, float(s.kz) if el else 0.0,
+                        float(s.k_stick) if s.kind == "friction" else None,
+                        getattr(s, "rubber_thickness", None), getattr(s, "shear_strain_capacity", None)))
+        return out
 
     def channel_names(self) -> List[str]:
         """Channel names in the order of :meth:`channel_vector`."""
@@ -390,7 +404,6 @@ class BuiltSubstructure3D:
                     b = p.biaxial
                     b.commit(b.sign * q[p.ltg[list(b.coords)]], t)
         hr = np.abs(d[:, [0, 2]])
-        self._max_rel = np.maximum(self._max_rel, hr)
         now = np.any(hr > self._seat, axis=1)
         self._t_unseated[now & ~self.unseated] = t
         self.unseated |= now
@@ -459,10 +472,8 @@ class BuiltSubstructure3D:
         committed plastic rotation at the end, as in 2D), ``yield_rotation``, ``dissipated_energy``; the
         transverse hinge (moment about x) has the same keys in ``hinges[pier]["transverse"]``; a coupled
         hinge adds ``resultant_ductility`` and ``total_dissipated_energy``. ``unseated_bearings``;
-        ``bearings[name]`` with the 2D keys (``displacement_max`` = max |ux_rel|, ``unseated``,
-        ``time_unseated``, ``dissipated_energy`` for friction bearings, None otherwise (not computed
-        in 3D), ``shear_strain_*`` None: no rubber thickness in 3D) plus ``displacement_max_z``;
-        ``friction`` (max and residual slip, dissipated energy)."""
+        ``friction`` (max and residual slip, committed dissipated work). ``meta["bearings"]`` is the
+        model's, from the recorded channels (engine/three_d/model.py, the planar shape)."""
         hinges = {}
         for p in self.piers:
             per = {}
@@ -470,18 +481,14 @@ class BuiltSubstructure3D:
                 h = p.biaxial.history()
                 ty = p.biaxial.law.theta_y
                 for c, d in ((1, "hinge"), (0, "hinge_transverse")):  # history columns: about x, about z
-                    mu = float(np.max(np.abs(h[:, 0, c])) / ty)
-                    per[d] = {"rotation_ductility": mu, "ductility": mu, "residual_rotation": float(h[-1, 2, c]),
-                              "yield_rotation": ty, "dissipated_energy": float(h[-1, 3, c])}
+                    per[d] = hinge_summary(np.max(np.abs(h[:, 0, c])) / ty, h[-1, 2, c], ty, h[-1, 3, c])
             else:
                 hs = self.hinges
                 for d, hn in p.hinge_names.items():
                     law = hs.laws[hs.index(hn)]
                     # residual rotation as in 2D: the committed plastic rotation at the end
-                    per[d] = {"rotation_ductility": hs.rotation_ductility(hn), "ductility": hs.ductility(hn),
-                              "residual_rotation": float(p.hinge_sign * hs.residual_rotation(hn)),
-                              "yield_rotation": float(law.theta_y),
-                              "dissipated_energy": float(hs.dissipated_energy(hn)[-1])}
+                    per[d] = hinge_summary(hs.rotation_ductility(hn), p.hinge_sign * hs.residual_rotation(hn),
+                                           float(law.theta_y), hs.dissipated_energy(hn)[-1])
             dd = dict(per.get("hinge", {}))
             if "hinge_transverse" in per:
                 dd["transverse"] = per["hinge_transverse"]
@@ -493,19 +500,9 @@ class BuiltSubstructure3D:
         for j, b in enumerate(self._friction):
             fr[b.site.name] = {"max_slip": float(self._max_slip[j]), "residual_slip": self.friction_state.slip[j].tolist(),
                                "dissipated_energy": float(self.friction_state.work[j])}
-        bearings = {}
-        for i, b in enumerate(self.bearings):
-            t_un = self._t_unseated[i]
-            bearings[b.site.name] = {"shear_strain_max": None, "shear_strain_capacity": None,
-                                     "time_capacity_exceeded": None,
-                                     "dissipated_energy": fr[b.site.name]["dissipated_energy"] if b.site.name in fr else None,
-                                     "displacement_max": float(self._max_rel[i, 0]),
-                                     "displacement_max_z": float(self._max_rel[i, 1]),
-                                     "unseated": bool(self.unseated[i]),
-                                     "time_unseated": float(t_un) if np.isfinite(t_un) else None}
         return {"hinges": hinges,
                 "unseated_bearings": [b.site.name for b, u in zip(self.bearings, self.unseated) if u],
-                "bearings": bearings, "friction": fr}
+                "friction": fr}
 
 
 # ---------------------------------------------------------------------------- builders

@@ -1,0 +1,352 @@
+"""Exudyn side of the reduced-order FE deck: ABAQUS import, the two deck items, moving forces.
+
+Two items for one :class:`~vbi_exudyn.fe_deck.reduction.ReducedDeck` (``u = Psi q``), selected by
+``kind``:
+
+* ``"modal"`` -- a linear modal superelement: one ``NodeGenericODE2`` with the m reduced coordinates and
+  one ``ObjectGenericODE2`` with the constant reduced ``massMatrix``, ``stiffnessMatrix`` and
+  ``dampingMatrix`` (dense ``MatrixContainer``); its Jacobian is ``K + c C`` (+ ``M``), assembled by Exudyn
+  from the constant matrices, no numerical differentiation. A moving force enters as the object's
+  ``forceVector = phi(x(t)) F``, one vector set per step (no Python user function). Valid because a bridge
+  deck needs no floating frame: its rigid motion comes only through the bearings, and the bearings attach
+  to the interface coordinates (the first ``n_interface`` reduced coordinates, absolute displacements).
+* ``"ffrf"`` -- Exudyn's ``ObjectFFRFreducedOrder`` through ``FEM.FEMinterface`` +
+  ``ObjectFFRFreducedOrderInterface.AddObjectFFRFreducedOrder`` (Zwölfer & Gerstmayr 2021, the
+  nodal-based floating frame of reference with modal reduction), the floating frame fixed to the ground
+  by an ``ObjectJointGeneric``; modal damping through ``dampingMatrixReduced``. A moving force acts on one
+  ``MarkerSuperElementPosition`` whose two mesh nodes and weights are set per step (exudyn notes Q2).
+
+Bearings (here: rigid supports) are ``ObjectConnectorCoordinate`` constraints between a ground coordinate
+and an interface coordinate; :func:`fix_interface`.
+
+Limits: linear deck (see :mod:`vbi_exudyn.fe_deck.spec`); the moving-force placement uses the step's end
+time (the time at which generalized-alpha evaluates the loads).
+"""
+from __future__ import annotations
+
+import math
+import time
+from bisect import bisect_right
+from dataclasses import dataclass, field
+from typing import Dict, List, Sequence
+
+import numpy as np
+
+from ..errors import SpecError
+from ._exu import add_object, eii, exu, new_system, simulation_settings
+
+__all__ = ["read_abaqus", "FEDeckItem", "add_fe_deck", "fix_interface", "run_moving_force", "KINDS"]
+
+KINDS = ("modal", "ffrf")
+
+
+# ---------------------------------------------------------------------------------------------- ABAQUS
+def _check_inp(path: str) -> None:
+    """Pre-parse the ``*Node`` and ``*Element`` data lines of an ABAQUS input file; raise SpecError naming
+    the first line Exudyn's reader cannot take (1-based line number and its text)."""
+    section = None
+    n_expected = None
+    counts = {"C3D20": 20, "C3D20R": 20, "C3D8": 8, "C3D8R": 8, "C3D4": 4, "C3D10": 10, "C3D10H": 10,
+              "C3D10MH": 10, "C3D10HS": 10}
+    pending: List[str] = []
+    seen_node = False
+    with open(path, "r", errors="replace") as fh:
+        lines = fh.readlines()
+    for no, raw in enumerate(lines, start=1):
+        line = raw.strip()
+        where = f"{path}, line {no}"
+        if not line or line.startswith("**"):
+            continue
+        if line.startswith("*"):
+            key = line.split(",")[0].strip().lower()
+            section = None
+            if key == "*node":
+                section, seen_node = "node", True
+            elif key == "*element":
+                opts = {p.split("=")[0].strip().lower(): p.split("=", 1)[1].strip()
+                        for p in line.split(",")[1:] if "=" in p}
+                et = opts.get("type", "").upper()
+                if et not in counts:
+                    raise SpecError("abaqus_inp", f"{where}: {line!r}",
+                                    f"element type {et or '(none)'!r} cannot be imported (C3D4/8/10/20 solids only)")
+                section, n_expected, pending = "element", counts[et], []
+            continue
+        if section == "node":
+            f = line.split(",")
+            try:
+                ok = len(f) == 4 and int(f[0]) > 0 and all(math.isfinite(float(v)) for v in f[1:])
+            except ValueError:
+                ok = False
+            if not ok:
+                raise SpecError("abaqus_inp", f"{where}: {line!r}", "expected 'node number, x, y, z'")
+        elif section == "element":
+            pending.append(line)
+            if line.endswith(","):
+                continue
+            f = ",".join(pending).split(",")
+            pending = []
+            try:
+                ok = len(f) == n_expected + 1 and all(int(v) > 0 for v in f)
+            except ValueError:
+                ok = False
+            if not ok:
+                raise SpecError("abaqus_inp", f"{where}: {line!r}",
+                                f"expected 'element number' and {n_expected} node numbers")
+    if not seen_node:
+        raise SpecError("abaqus_inp", path, "no *Node section")
+
+
+def _read_triplets(fieldname: str, path: str, n: int):
+    """Matrix from ABAQUS coordinate text output (1-based 'row column value' per line), as Exudyn's
+    ``FEMinterface.Read*MatrixFromAbaqus`` reads it; a file that holds one triangle only is mirrored."""
+    import scipy.sparse as sp
+
+    with open(path, "r", errors="replace") as fh:
+        for no, raw in enumerate(fh, start=1):
+            f = raw.replace(",", " ").split()
+            if not f:
+                continue
+            try:
+                ok = len(f) == 3 and int(float(f[0])) >= 1 and int(float(f[1])) >= 1 and math.isfinite(float(f[2]))
+            except ValueError:
+                ok = False
+            if not ok:
+                raise SpecError(fieldname, f"{path}, line {no}: {raw.strip()!r}", "expected 'row column value' (1-based)")
+    return None
+
+
+def read_abaqus(inp: str, mass: str, stiffness: str, *, part: str = "Part-1", type_name: str = "Part"):
+    """Nodes, mass and stiffness matrices of an ABAQUS model, read by Exudyn's ``FEM.FEMinterface``
+    (``ImportFromAbaqusInputFile``, ``ReadMassMatrixFromAbaqus``, ``ReadStiffnessMatrixFromAbaqus``).
+
+    The matrices are the coordinate text output of ``*MATRIX GENERATE, STIFFNESS, MASS`` /
+    ``*MATRIX OUTPUT, STIFFNESS, MASS, FORMAT=COORDINATE`` (1-based 'row column value'), 3 coordinates per
+    node in node order; a file holding only one triangle of the symmetric matrix is mirrored.
+    Every line Exudyn's reader cannot take is reported as a :class:`SpecError` naming the file and line.
+
+    Returns ``(nodes (n, 3), M, K)`` with scipy CSR matrices (3n x 3n).
+    """
+    import contextlib
+    import io
+
+    import scipy.sparse as sp
+
+    _check_inp(inp)
+    _read_triplets("mass_matrix", mass, 0)
+    _read_triplets("stiffness_matrix", stiffness, 0)
+    with contextlib.redirect_stdout(io.StringIO()):
+        from exudyn.FEM import FEMinterface
+
+        fem = FEMinterface()
+        try:
+            nodes = fem.ImportFromAbaqusInputFile(inp, typeName=type_name, name=part, createSurfaceTrigs=False)
+        except (ValueError, IndexError) as e:  # what the pre-parse did not catch (e.g. no *Part / *Element)
+            raise SpecError("abaqus_inp", inp, f"Exudyn's ABAQUS reader: {e}") from None
+        fem.ReadMassMatrixFromAbaqus(mass)
+        fem.ReadStiffnessMatrixFromAbaqus(stiffness)
+    n = 3 * len(nodes)
+    out = []
+    for name, a in (("mass_matrix", fem.massMatrix), ("stiffness_matrix", fem.stiffnessMatrix)):
+        a = sp.csr_matrix(a)
+        if a.shape[0] > n or a.shape[1] > n:
+            raise SpecError(name, a.shape, f"refers to coordinates beyond the {n} of the {len(nodes)} nodes")
+        a.resize((n, n))
+        lower, upper = sp.tril(a, -1).nnz, sp.triu(a, 1).nnz
+        if (lower == 0) != (upper == 0):  # one triangle given: mirror it
+            a = a + sp.triu(a, 1).T if lower == 0 else a + sp.tril(a, -1).T
+        out.append(sp.csr_matrix(a))
+    return np.asarray(nodes, dtype=float), out[0], out[1]
+
+
+# ---------------------------------------------------------------------------------------------- items
+@dataclass
+class FEDeckItem:
+    """Handles of one reduced FE deck in an Exudyn system (indices stay inside the engine)."""
+
+    kind: str
+    reduced: object
+    node: int  #: the NodeGenericODE2 of the m reduced coordinates
+    obj: int
+    markers: Dict[int, int] = field(default_factory=dict)  #: reduced coordinate -> MarkerNodeCoordinate
+    ground_marker: int = -1
+    coord0: int = -1  #: first global ODE2 index of the reduced coordinates (after Assemble)
+    extra: dict = field(default_factory=dict)
+
+    def coordinate_marker(self, mbs, k: int) -> int:
+        if k not in self.markers:
+            self.markers[k] = int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=self.node, coordinate=int(k))))
+        return self.markers[k]
+
+
+def _matrix_container(a):
+    mc = exu.MatrixContainer()
+    mc.SetWithDenseMatrix(np.ascontiguousarray(a, dtype=float), useDenseMatrix=True)
+    return mc
+
+
+def add_fe_deck(mbs, reduced, kind: str = "modal", name: str = "fe_deck") -> FEDeckItem:
+    """Add the reduced deck to ``mbs`` as ``kind`` ("modal" or "ffrf"; see the module docstring)."""
+    if kind not in KINDS:
+        raise SpecError("kind", kind, f"must be one of {KINDS}")
+    m = reduced.n_coordinates
+    gnode = int(mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0])))
+    if kind == "modal":
+        node = int(mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=m, referenceCoordinates=[0.0] * m,
+                                                   initialCoordinates=[0.0] * m, initialCoordinates_t=[0.0] * m)))
+        obj = add_object(mbs, eii.ObjectGenericODE2, nodeNumbers=[node], massMatrix=_matrix_container(reduced.M),
+                         stiffnessMatrix=_matrix_container(reduced.K), dampingMatrix=_matrix_container(reduced.C),
+                         forceVector=[0.0] * m)
+        item = FEDeckItem(kind=kind, reduced=reduced, node=node, obj=obj)
+    else:
+        import contextlib
+        import io
+
+        with contextlib.redirect_stdout(io.StringIO()):
+            from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
+
+            spec = reduced.spec
+            fem = FEMinterface()
+            fem.nodes = {"Position": np.array(spec.nodes)}
+            fem.massMatrix = spec.mass_matrix
+            fem.stiffnessMatrix = spec.stiffness_matrix
+            fem.modeBasis = {"matrix": np.array(reduced.psi), "type": "CraigBampton"}
+            cms = ObjectFFRFreducedOrderInterface(fem)
+            d = cms.AddObjectFFRFreducedOrder(mbs, positionRef=[0.0, 0.0, 0.0], name=name)
+        obj = int(d["oFFRFreducedOrder"])
+        # the Interface rounds the reduced matrices at 1e-13 of their maximum; use the reduction's own
+        mbs.SetObjectParameter(obj, "massMatrixReduced", _matrix_container(reduced.M))
+        mbs.SetObjectParameter(obj, "stiffnessMatrixReduced", _matrix_container(reduced.K))
+        if np.any(reduced.C):
+            mbs.SetObjectParameter(obj, "dampingMatrixReduced", _matrix_container(reduced.C))
+        mbs.SetObjectParameter(obj, "Vshow", False)
+        # the floating frame is the ground: fix all 6 rigid-body coordinates
+        mg = int(mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=add_object(mbs, eii.ObjectGround), localPosition=[0.0, 0.0, 0.0])))
+        mr = int(mbs.AddMarker(eii.MarkerNodeRigid(nodeNumber=d["nRigidBody"])))
+        add_object(mbs, eii.ObjectJointGeneric, markerNumbers=[mg, mr], constrainedAxes=[1] * 6)
+        item = FEDeckItem(kind=kind, reduced=reduced, node=int(d["nGenericODE2"]), obj=obj,
+                          extra={"rigid_node": int(d["nRigidBody"])})
+    item.ground_marker = int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=gnode, coordinate=0)))
+    return item
+
+
+def fix_interface(mbs, item: FEDeckItem, fixed: Sequence) -> List[int]:
+    """Hold the interface coordinates ``fixed`` ((bearing, axis) or (bearing, axis, node)) at zero
+    (rigid bearings); returns the constraint objects."""
+    out = []
+    for f in fixed:
+        k = item.reduced.interface_index(*f)
+        out.append(add_object(mbs, eii.ObjectConnectorCoordinate,
+                              markerNumbers=[item.ground_marker, item.coordinate_marker(mbs, k)]))
+    return out
+
+
+class MovingForceOnFEDeck:
+    """A constant vertical force moving along a lane of the reduced deck, placed once per step.
+
+    The lane point is located by a scalar bisection on the lane's node arc lengths and interpolated
+    linearly between the two lane nodes around it (:meth:`FEDeckSpec.lane_weights`, same rule); the modal
+    item gets ``forceVector = -F (w_i psi_iy + w_j psi_jy)``, the FFRF item its marker's two nodes and
+    weights. Off the lane the force is zero."""
+
+    def __init__(self, mbs, item: FEDeckItem, *, lane: str, speed: float, force: float, entry_time: float = 0.0):
+        self.item, self.lane, self.v, self.F, self.t0 = item, lane, float(speed), float(force), float(entry_time)
+        spec = item.reduced.spec
+        nodes, arc = spec.lane_nodes[lane] if lane in spec.lane_nodes else spec._lane(lane)
+        self.nodes = [int(i) for i in nodes]
+        self.arc = [float(a) for a in arc]
+        # rows of psi of the lane nodes' vertical coordinates, pre-scaled by -F
+        self.rows = (-self.F) * np.asarray(item.reduced.psi)[3 * np.asarray(nodes) + 1]
+        self.zero = np.zeros(item.reduced.n_coordinates)
+        self.on = False
+        if item.kind == "ffrf":
+            self.marker = int(mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=item.obj,
+                                                                           meshNodeNumbers=self.nodes[:2],
+                                                                           weightingFactors=[1.0, 0.0])))
+            self.load = int(mbs.AddLoad(eii.LoadForceVector(markerNumber=self.marker, loadVector=[0.0, 0.0, 0.0])))
+        self.calls = 0
+
+    def place(self, mbs, t: float) -> None:
+        s = self.v * (t - self.t0)
+        arc = self.arc
+        on = arc[0] <= s <= arc[-1]
+        self.calls += 1
+        if not on:
+            if self.on:
+                if self.item.kind == "modal":
+                    mbs.SetObjectParameter(self.item.obj, "forceVector", self.zero)
+                else:
+                    mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, 0.0])
+            self.on = False
+            return
+        k = min(max(bisect_right(arc, s) - 1, 0), len(arc) - 2)
+        xi = (s - arc[k]) / (arc[k + 1] - arc[k])
+        if self.item.kind == "modal":
+            mbs.SetObjectParameter(self.item.obj, "forceVector", (1.0 - xi) * self.rows[k] + xi * self.rows[k + 1])
+        else:
+            mbs.SetMarkerParameter(self.marker, "meshNodeNumbers", [self.nodes[k], self.nodes[k + 1]])
+            mbs.SetMarkerParameter(self.marker, "weightingFactors", [1.0 - xi, xi])
+            if not self.on:
+                mbs.SetLoadParameter(self.load, "loadVector", [0.0, -self.F, 0.0])
+        self.on = True
+
+
+def run_moving_force(reduced, *, kind: str, lane: str, speed: float, force: float, duration: float, dt: float,
+                     fixed: Sequence, points: Dict[str, float], spectral_radius: float = 0.9,
+                     rel_tol: float = 1e-8) -> dict:
+    """Moving constant force ``force`` [N, downward] along ``lane`` at ``speed`` [m/s] over the reduced deck
+    with rigid supports ``fixed``; generalized-alpha at ``dt``. Returns ``time``, ``uy`` per named lane
+    point (arc length [m]), and the cost: wall, ms/step, coordinates, Newton iterations, Jacobian updates,
+    the Python time of the placement and recording hooks, and the solver, system and its container
+    (kept alive, for cost measurements of single evaluations after the run)."""
+    sc, mbs = new_system()
+    item = add_fe_deck(mbs, reduced, kind)
+    fix_interface(mbs, item, fixed)
+    mf = MovingForceOnFEDeck(mbs, item, lane=lane, speed=speed, force=force)
+    mbs.Assemble()
+    item.coord0 = int(mbs.systemData.GetNodeLTGODE2(item.node)[0])
+    n_steps = int(round(duration / dt))
+    h = duration / n_steps
+    rows = {name: reduced.lane_vector(lane, s) for name, s in points.items()}
+    out_t = np.zeros(n_steps + 1)
+    out = {name: np.zeros(n_steps + 1) for name in points}
+    sl = slice(item.coord0, item.coord0 + reduced.n_coordinates)
+    state = {"k": 0, "py": 0.0}
+    clock = time.perf_counter
+
+    def pre(mbs_, t):
+        t0 = clock()
+        mf.place(mbs_, t + h)  # loads are evaluated at the end of the step
+        state["py"] += clock() - t0
+        return True
+
+    def post(mbs_, t):
+        t0 = clock()
+        state["k"] += 1
+        k = state["k"]
+        if k <= n_steps:
+            q = mbs_.systemData.GetODE2Coordinates()[sl]
+            out_t[k] = t
+            for name, r in rows.items():
+                out[name][k] = r @ q
+        state["py"] += clock() - t0
+        return True
+
+    mbs.SetPreStepUserFunction(pre)
+    mbs.SetPostStepUserFunction(post)
+    settings = simulation_settings(end_time=duration, n_steps=n_steps, spectral_radius=spectral_radius,
+                                   rel_tol=rel_tol, abs_tol=1e-10 * max(abs(force), 1.0),
+                                   max_discontinuous_iterations=3)
+    settings.timeIntegration.adaptiveStep = False
+    solver = exu.MainSolverImplicitSecondOrder()
+    t0 = clock()
+    import contextlib
+    import io
+
+    with contextlib.redirect_stdout(io.StringIO()):
+        solver.SolveSystem(mbs, settings)
+    wall = clock() - t0
+    steps = max(state["k"], 1)
+    return {"time": out_t, "uy": out, "kind": kind, "wall_s": wall, "ms_per_step": 1e3 * wall / steps,
+            "steps": steps, "n_coordinates": int(mbs.systemData.ODE2Size()),
+            "newton_iterations": int(solver.it.newtonStepsCount), "jacobian_updates": int(solver.it.newtonJacobiCount),
+            "python_s": state["py"], "solver": solver, "mbs": mbs, "system_container": sc}

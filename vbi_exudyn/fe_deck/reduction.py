@@ -125,7 +125,13 @@ def _lowest_modes(K, M, n_modes, cutoff_hz, n_skip=0):
     if n <= DENSE_LIMIT:
         Kd = K.toarray() if sp.issparse(K) else np.asarray(K)
         Md = M.toarray() if sp.issparse(M) else np.asarray(M)
-        lam, phi = eigh(Kd, Md)
+        if n_modes:
+            hi = min(n_skip + n_modes, n) - 1
+            lam, phi = eigh(Kd, Md, subset_by_index=[0, hi])
+        else:
+            lam, phi = eigh(Kd, Md, subset_by_value=[-np.inf, (2 * math.pi * cutoff_hz) ** 2 * (1 + 1e-12)])
+            if lam.size <= n_skip:  # nothing below the cut-off: the first mode, for the message
+                lam, phi = eigh(Kd, Md, subset_by_index=[0, min(n_skip, n - 1)])
     else:
         import scipy.sparse.linalg as spla
 

@@ -303,7 +303,7 @@ class FEDeckSpec:
         d = np.linalg.norm(X - p, axis=1)
         i = int(np.argmin(d))
         if d[i] > tol:
-            raise SpecError(fieldname, tuple(p), f"no mesh node within {tol:g} m (nearest node {i} is {d[i]:.4g} m away)")
+            raise SpecError(fieldname, tuple(float(c) for c in p), f"no mesh node within {tol:g} m (nearest node {i} is {d[i]:.4g} m away)")
         return i
 
     @property
@@ -379,7 +379,7 @@ def _resolve_lane(lane: FELane, X, surf, tol):
             t = min(max(float((p - a) @ ab / (ab @ ab)), 0.0), 1.0)
             dmin = min(dmin, float(np.linalg.norm(p - (a + t * ab))))
         if dmin > tol:
-            raise SpecError(f"lanes[{lane.name}].points[{v}]", tuple(p),
+            raise SpecError(f"lanes[{lane.name}].points[{v}]", tuple(float(c) for c in p),
                             f"is {dmin:.4g} m off the deck surface (the line of surface nodes along the lane; "
                             f"tolerance {tol:g} m)")
     nodes = nodes.astype(int)

@@ -82,8 +82,8 @@ def prismatic_girder(*, span: float, EI: float, EA: float, mass_per_length: floa
     Ktt, Ktr, Krr = K[:nt, :nt], K[:nt, nt:], K[nt:, nt:]
     Kc = Ktt - Ktr @ np.linalg.solve(Krr, Ktr.T)
     Kc = 0.5 * (Kc + Kc.T)
-    # round-off of the condensation: drop entries below 1e-12 of the largest (they are exact zeros)
-    Kc[np.abs(Kc) < 1e-12 * np.abs(Kc).max()] = 0.0
+    # no entry is dropped: the far couplings are small (decaying ~0.27 per element) but dropping them
+    # below 1e-12 of the largest breaks the rigid-body null space at 1e-7
     mass = np.full(nn, m * le)
     mass[[0, -1]] *= 0.5
     M = np.diag(np.repeat(mass, 3))

@@ -44,7 +44,7 @@ def test_vertical_and_lateral_frequencies_vs_closed_form_and_ancf(method):
     fv, fl = f[kind == "vertical"][:3], f[kind == "lateral"][:3]
     ref_v = simply_supported_frequencies(L, EI, M_BEAM, 3)
     ref_l = simply_supported_frequencies(L, EI_LAT, M_BEAM, 3)
-    # measured (relative): CB vertical -1.1e-7 / -4.2e-7 / -2.2e-6, lateral -0.7e-8 / -4.3e-7 / -2.2e-6; free-free
+    # measured (relative): CB vertical and lateral -2.6e-8 / -4.3e-7 / -2.2e-6; free-free
     # vertical <= 1.4e-6, lateral <= 2.9e-5 (3rd lateral mode, 12 free-free modes): the lumped-mass
     # discretisation of the 40-element mesh. Issue 17 asks 1 %; tolerance 1e-4, a few times the measured error
     np.testing.assert_allclose(fv, ref_v, rtol=1e-4)

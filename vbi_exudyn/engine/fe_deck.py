@@ -19,8 +19,9 @@ Two items for one :class:`~vbi_exudyn.fe_deck.reduction.ReducedDeck` (``u = Psi 
 Bearings (here: rigid supports) are ``ObjectConnectorCoordinate`` constraints between a ground coordinate
 and an interface coordinate; :func:`fix_interface`.
 
-Limits: linear deck (see :mod:`vbi_exudyn.fe_deck.spec`); the moving-force placement uses the step's end
-time (the time at which generalized-alpha evaluates the loads).
+Limits: linear deck (see :mod:`vbi_exudyn.fe_deck.spec`). The moving force is placed in PreStep at the time
+Exudyn passes there, measured to be the step's *end* time t_{n+1} (where generalized-alpha evaluates the
+loads); placing it one step later made a 0.6 % deviation from Frýba at 0.26 ms steps.
 """
 from __future__ import annotations
 
@@ -310,12 +311,12 @@ def run_moving_force(reduced, *, kind: str, lane: str, speed: float, force: floa
     out_t = np.zeros(n_steps + 1)
     out = {name: np.zeros(n_steps + 1) for name in points}
     sl = slice(item.coord0, item.coord0 + reduced.n_coordinates)
-    state = {"k": 0, "py": 0.0}
+    state = {"k": -1, "py": 0.0}  # Exudyn calls PostStep once for the initial state (t = 0)
     clock = time.perf_counter
 
     def pre(mbs_, t):
         t0 = clock()
-        mf.place(mbs_, t + h)  # loads are evaluated at the end of the step
+        mf.place(mbs_, t)  # Exudyn passes the step's end time (measured), where the loads are evaluated
         state["py"] += clock() - t0
         return True
 
@@ -323,7 +324,7 @@ def run_moving_force(reduced, *, kind: str, lane: str, speed: float, force: floa
         t0 = clock()
         state["k"] += 1
         k = state["k"]
-        if k <= n_steps:
+        if 0 <= k <= n_steps:
             q = mbs_.systemData.GetODE2Coordinates()[sl]
             out_t[k] = t
             for name, r in rows.items():
@@ -345,7 +346,7 @@ def run_moving_force(reduced, *, kind: str, lane: str, speed: float, force: floa
     with contextlib.redirect_stdout(io.StringIO()):
         solver.SolveSystem(mbs, settings)
     wall = clock() - t0
-    steps = max(state["k"], 1)
+    steps = max(state["k"], 1)  # converged steps
     return {"time": out_t, "uy": out, "kind": kind, "wall_s": wall, "ms_per_step": 1e3 * wall / steps,
             "steps": steps, "n_coordinates": int(mbs.systemData.ODE2Size()),
             "newton_iterations": int(solver.it.newtonStepsCount), "jacobian_updates": int(solver.it.newtonJacobiCount),

@@ -36,7 +36,7 @@ import numpy as np
 from ..errors import SpecError
 from ._exu import add_object, eii, exu, new_system, simulation_settings
 
-__all__ = ["read_abaqus", "FEDeckItem", "add_fe_deck", "fix_interface", "run_moving_force", "KINDS"]
+__all__ = ["read_abaqus", "FEDeckItem", "add_fe_deck", "fix_interface", "run_moving_force", "evaluation_costs", "KINDS"]
 
 KINDS = ("modal", "ffrf")
 
@@ -347,7 +347,32 @@ def run_moving_force(reduced, *, kind: str, lane: str, speed: float, force: floa
         solver.SolveSystem(mbs, settings)
     wall = clock() - t0
     steps = max(state["k"], 1)  # converged steps
-    return {"time": out_t, "uy": out, "kind": kind, "wall_s": wall, "ms_per_step": 1e3 * wall / steps,
+    return {"time": out_t, "uy": out, "kind": kind, "settings": settings, "wall_s": wall, "ms_per_step": 1e3 * wall / steps,
             "steps": steps, "n_coordinates": int(mbs.systemData.ODE2Size()),
             "newton_iterations": int(solver.it.newtonStepsCount), "jacobian_updates": int(solver.it.newtonJacobiCount),
             "python_s": state["py"], "solver": solver, "mbs": mbs, "system_container": sc}
+
+
+def evaluation_costs(mbs, settings, repeat: int = 200) -> dict:
+    """Wall time [us] of one evaluation of the system's ODE2 right-hand side, Newton Jacobian and mass
+    matrix, measured on a freshly initialised implicit solver (``repeat`` calls each, best of 3 blocks):
+    where the time of a step goes, independent of how often a run needs each."""
+    import contextlib
+    import io
+
+    solver = exu.MainSolverImplicitSecondOrder()
+    with contextlib.redirect_stdout(io.StringIO()):
+        solver.InitializeSolver(mbs, settings)
+    out = {}
+    for name, call in (("rhs_us", lambda: solver.ComputeODE2RHS(mbs)),
+                       ("jacobian_us", lambda: solver.ComputeNewtonJacobian(mbs, settings)),
+                       ("mass_matrix_us", lambda: solver.ComputeMassMatrix(mbs))):
+        best = math.inf
+        for _ in range(3):
+            t0 = time.perf_counter()
+            for _ in range(repeat):
+                call()
+            best = min(best, (time.perf_counter() - t0) / repeat)
+        out[name] = 1e6 * best
+    solver.FinalizeSolver(mbs, settings)
+    return out

@@ -1,0 +1,112 @@
+"""Benchmark: the reduced-order FE deck (issue 17) vs the planar ANCF deck, same load, same accuracy.
+
+Frýba's moving constant force (``models/benchmarks/fryba.py``: L = 25 m, EI = 8.3e9 N m^2, m = 2303 kg/m,
+F = 56.4 kN) crossing a simply supported girder at ``--speed-kmh`` (default 100 km/h), dt = 1 ms, run as
+
+* ``ancf``  -- vx.simulate of the Frýba scenario (20 ANCF Cable2D elements, the project's deck),
+* ``ffrf``  -- the girder as an 80-element FE model, Craig-Bampton reduced (cut-off ``--cutoff`` Hz), in
+  ``ObjectFFRFreducedOrder`` (floating frame fixed to the ground),
+* ``modal`` -- the same reduced deck as a linear modal ``ObjectGenericODE2`` (constant M, K, C).
+
+Each case ``--repeat`` times, interleaved, best wall time kept. Printed: coordinates, ms/step, Newton
+iterations per step, Jacobian updates, the Python share (PreStep/PostStep hooks), the error vs Frýba
+(peak and history), the cost of one right-hand side / Newton Jacobian / mass matrix evaluation (where the
+time goes: a run with contact switching pays one Jacobian per switch), and the reduction time and memory.
+
+    python benchmarks/fe_deck.py [--speed-kmh 100] [--cutoff 400] [--repeat 3] [--elements 80]
+"""
+import argparse
+import pathlib
+import resource
+import sys
+import time
+import tracemalloc
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))  # the closed-form reference lives with the tests
+
+import vbi_exudyn as vx  # noqa: E402
+from vbi_exudyn.engine.fe_deck import evaluation_costs, run_moving_force  # noqa: E402
+from vbi_exudyn.fe_deck import prismatic_girder, reduce_deck  # noqa: E402
+from vbi_exudyn.model_script import build_from_script  # noqa: E402
+from reference.beam_closed_form import fryba_moving_force  # noqa: E402
+
+L, EI, M_BEAM, EA = 25.0, 2.87e9 * 2.9, 2303.0, 5.74e9
+F = 5750.0 * 9.81
+SUPPORTS = [("A1", "x"), ("A1", "y"), ("A1", "z"), ("A2", "y"), ("A2", "z")]
+
+
+def errors(t, w, v):
+    ref = fryba_moving_force(L / 2, t, L, EI, M_BEAM, v, F, n_modes=60)
+    return w.min() / ref.min() - 1.0, np.abs(w - ref).max() / np.abs(ref).max()
+
+
+def run_ancf(v, dt, elements=20):
+    sc = build_from_script(str(ROOT / "models/benchmarks/fryba.py"),
+                           {"speed_kmh": v * 3.6, "force": F, "elements": elements, "dt": dt})[0]
+    model = vx.compile_scenario(sc)
+    res = model.run()
+    m = res.meta
+    pe, he = errors(res.time, res["deck/x=12.5/uy"], v)
+    costs = evaluation_costs(model._mbs, model._settings)
+    return {"case": f"ancf ({elements} el)", "coords": m["n_coordinates"], "wall": m["wall_time_s"], "steps": m["steps"],
+            "newton": m["newton_iterations"], "jac": m["jacobian_updates"], "py": m["python_callback_s"],
+            "peak": pe, "hist": he, **costs}
+
+
+def run_reduced(red, kind, v, dt):
+    out = run_moving_force(red, kind=kind, lane="L1", speed=v, force=F, duration=L / v, dt=dt, fixed=SUPPORTS,
+                           points={"mid": L / 2})
+    pe, he = errors(out["time"], out["uy"]["mid"], v)
+    costs = evaluation_costs(out["mbs"], out["settings"])
+    return {"case": kind, "coords": out["n_coordinates"], "wall": out["wall_s"], "steps": out["steps"],
+            "newton": out["newton_iterations"], "jac": out["jacobian_updates"], "py": out["python_s"],
+            "peak": pe, "hist": he, **costs}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--speed-kmh", type=float, default=100.0)
+    ap.add_argument("--cutoff", type=float, default=400.0)
+    ap.add_argument("--elements", type=int, default=80, help="FE girder elements (80: the accuracy of the 20-element ANCF deck)")
+    ap.add_argument("--dt", type=float, default=1e-3)
+    ap.add_argument("--repeat", type=int, default=3)
+    a = ap.parse_args(argv)
+    v = a.speed_kmh / 3.6
+
+    tracemalloc.start()
+    t0 = time.perf_counter()
+    spec = prismatic_girder(span=L, EI=EI, EA=EA, EI_lateral=3 * EI, mass_per_length=M_BEAM, elements=a.elements,
+                            cutoff_frequency=a.cutoff)
+    t_spec = time.perf_counter() - t0
+    red = reduce_deck(spec)
+    _, peak_mem = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    print(f"FE girder: {spec.n_nodes} nodes, {spec.n_coordinates} coordinates; spec + checks {t_spec:.3f} s; "
+          f"Craig-Bampton reduction {red.seconds:.3f} s -> {red.n_coordinates} coordinates "
+          f"({red.n_interface} interface + {red.n_normal_modes} modes <= {a.cutoff:g} Hz); basis + reduced matrices "
+          f"{red.nbytes / 1024:.1f} kB, peak Python memory of spec + reduction {peak_mem / 2**20:.1f} MB")
+
+    best = {}
+    for _ in range(a.repeat):
+        for r in (run_ancf(v, a.dt), run_reduced(red, "ffrf", v, a.dt), run_reduced(red, "modal", v, a.dt)):
+            if r["case"] not in best or r["wall"] < best[r["case"]]["wall"]:
+                best[r["case"]] = r
+    print(f"\nFrýba moving force at {a.speed_kmh:g} km/h, dt {a.dt * 1e3:g} ms, best of {a.repeat}:")
+    print(f"{'deck item':<14} {'coords':>6} {'ms/step':>8} {'Newton/step':>11} {'Jacobians':>9} {'Python':>7} "
+          f"{'peak err':>9} {'hist err':>9} {'RHS [us]':>9} {'Jac [us]':>9} {'M [us]':>8}")
+    for r in best.values():
+        print(f"{r['case']:<14} {r['coords']:>6} {1e3 * r['wall'] / r['steps']:>8.4f} {r['newton'] / r['steps']:>11.2f} "
+              f"{r['jac']:>9d} {100 * r['py'] / r['wall']:>6.1f}% {100 * r['peak']:>+8.3f}% {100 * r['hist']:>8.3f}% "
+              f"{r['rhs_us']:>9.2f} {r['jacobian_us']:>9.2f} {r['mass_matrix_us']:>8.2f}")
+    anc = best[next(k for k in best if k.startswith("ancf"))]
+    for k in ("ffrf", "modal"):
+        print(f"ancf / {k} wall per step: {anc['wall'] / anc['steps'] / (best[k]['wall'] / best[k]['steps']):.2f}x")
+    print(f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
+    return best
+
+
+if __name__ == "__main__":
+    main()

@@ -76,6 +76,9 @@ def main(argv=None):
     a = ap.parse_args(argv)
     v = a.speed_kmh / 3.6
 
+    import scipy.linalg  # noqa: F401  (imported before the timer: the first scipy import takes 1-3 s here)
+    import scipy.sparse.linalg  # noqa: F401
+
     tracemalloc.start()
     t0 = time.perf_counter()
     spec = prismatic_girder(span=L, EI=EI, EA=EA, EI_lateral=3 * EI, mass_per_length=M_BEAM, elements=a.elements,

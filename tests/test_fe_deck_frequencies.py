@@ -87,3 +87,29 @@ def test_craig_bampton_basis_and_damping_per_mode():
     np.testing.assert_allclose((np.asarray(red.psi) @ q)[1::3], 1.0, rtol=1e-9)
     assert q @ red.M @ q == pytest.approx(M_BEAM * L, rel=1e-9)
     assert red.nbytes > 0 and red.seconds > 0
+
+
+@pytest.mark.parametrize("kind", ["modal", "ffrf"])
+def test_exudyn_items_on_elastic_bearings_vs_full_fe_model(kind):
+    """Both Exudyn deck items, held by bearing springs on the interface coordinates (vertical k = 2e8 N/m,
+    lateral rigid, axially fixed at A1), vs the eigenvalues of the *unreduced* FE model with the same
+    springs added to its stiffness (scipy, independent of the reduction and of Exudyn)."""
+    from vbi_exudyn.engine.fe_deck import supported_deck_frequencies
+
+    spec = girder(cutoff_frequency=400.0)
+    red = reduce_deck(spec)
+    k_v = 2.0e8
+    f = supported_deck_frequencies(red, kind=kind, fixed=[("A1", "x"), ("A1", "z"), ("A2", "z")],
+                                   springs=[("A1", "y", k_v, 0.0), ("A2", "y", k_v, 0.0)], n=6)
+    K = spec.stiffness_matrix.toarray()
+    K[1, 1] += k_v
+    K[3 * 40 + 1, 3 * 40 + 1] += k_v
+    keep = [i for i in range(K.shape[0]) if i not in (0, 2, 3 * 40 + 2)]
+    lam = eigh(K[np.ix_(keep, keep)], spec.mass_matrix.toarray()[np.ix_(keep, keep)], eigvals_only=True)
+    ref = np.sqrt(lam[:6]) / (2 * np.pi)
+    # the springs lower f1 by 5 % vs rigid supports (visible). Measured reduced vs full (both items): modes 1-6
+    # (vertical, lateral, vertical, axial fixed-free, vertical, lateral) 3e-9 / 5e-12 / 3.1e-6 / 5.1e-6 /
+    # 3.0e-5 / 4e-13 with the 400 Hz cut-off (34 coordinates); 150 Hz gives up to 4e-4: modal truncation
+    # of the fixed-interface basis. Tolerance 1e-4
+    assert ref[0] < 0.99 * simply_supported_frequencies(L, EI, M_BEAM, 1)[0]
+    np.testing.assert_allclose(f, ref, rtol=1e-4)

@@ -36,7 +36,8 @@ import numpy as np
 from ..errors import SpecError
 from ._exu import add_object, eii, exu, new_system, simulation_settings
 
-__all__ = ["read_abaqus", "FEDeckItem", "add_fe_deck", "fix_interface", "run_moving_force", "evaluation_costs", "KINDS"]
+__all__ = ["read_abaqus", "FEDeckItem", "add_fe_deck", "fix_interface", "run_moving_force", "evaluation_costs",
+           "attach_springs", "supported_deck_frequencies", "KINDS"]
 
 KINDS = ("modal", "ffrf")
 
@@ -239,6 +240,34 @@ def fix_interface(mbs, item: FEDeckItem, fixed: Sequence) -> List[int]:
         out.append(add_object(mbs, eii.ObjectConnectorCoordinate,
                               markerNumbers=[item.ground_marker, item.coordinate_marker(mbs, k)]))
     return out
+
+
+def attach_springs(mbs, item: FEDeckItem, springs: Sequence) -> List[int]:
+    """Linear bearing springs to the ground on interface coordinates: ``springs`` holds
+    (bearing, axis, stiffness [N/m], damping [N s/m]) tuples (``ObjectConnectorCoordinateSpringDamper``)."""
+    out = []
+    for bearing, axis, k, c in springs:
+        idx = item.reduced.interface_index(bearing, axis)
+        out.append(add_object(mbs, eii.ObjectConnectorCoordinateSpringDamper,
+                              markerNumbers=[item.ground_marker, item.coordinate_marker(mbs, idx)],
+                              stiffness=float(k), damping=float(c)))
+    return out
+
+
+def supported_deck_frequencies(reduced, *, kind: str = "modal", fixed: Sequence = (), springs: Sequence = (),
+                               n: int = 10) -> np.ndarray:
+    """Lowest ``n`` natural frequencies [Hz] of the deck item ``kind`` in Exudyn, held by rigid supports
+    ``fixed`` and bearing ``springs`` (see :func:`fix_interface`, :func:`attach_springs`), from
+    ``MainSystem.ComputeODE2Eigenvalues`` (constraints eliminated by Exudyn)."""
+    sc, mbs = new_system()
+    item = add_fe_deck(mbs, reduced, kind)
+    fix_interface(mbs, item, fixed)
+    attach_springs(mbs, item, springs)
+    mbs.Assemble()
+    vals, _ = mbs.ComputeODE2Eigenvalues(computeComplexEigenvalues=False, useAbsoluteValues=True,
+                                         convert2Frequencies=True)
+    vals = np.sort(np.asarray(vals, dtype=float))
+    return vals[vals > 1e-6][:n]
 
 
 class MovingForceOnFEDeck:

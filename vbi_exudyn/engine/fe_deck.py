@@ -37,7 +37,8 @@ from ..errors import SpecError
 from ._exu import add_object, eii, exu, new_system, simulation_settings
 
 __all__ = ["read_abaqus", "FEDeckItem", "add_fe_deck", "fix_interface", "run_moving_force", "evaluation_costs",
-           "attach_springs", "supported_deck_frequencies", "KINDS"]
+           "attach_springs", "supported_deck_frequencies",
+           "MovingSpringOnFEDeck", "run_sprung_mass", "KINDS"]
 
 KINDS = ("modal", "ffrf")
 
@@ -318,6 +319,109 @@ class MovingForceOnFEDeck:
             if not self.on:
                 mbs.SetLoadParameter(self.load, "loadVector", [0.0, -self.F, 0.0])
         self.on = True
+
+
+class MovingSpringOnFEDeck:
+    """A sprung mass riding a lane of the modal deck item: suspension spring ``k`` (and dashpot ``c``)
+    between the mass coordinate ``u`` and the lane point ``w_c = phi(x(t)) @ q``, as one linear coupling
+    ``ObjectGenericODE2`` over [modal node, vehicle node] with ``K_c = k g g^T``, ``C_c = c g g^T``,
+    ``g = [phi(x), -1]``, set once per step (analytic Jacobian, no Python user function); the static wheel
+    load ``M g`` moves over the deck as ``forceVector``. ``u`` is measured from the static equilibrium on a
+    rigid road (the spring pre-compressed by ``M g``), as in Yang & Yau (1997). Off the lane ``phi = 0``:
+    the mass rides a rigid road. The convective term ``v phi'(x) q`` of the dashpot is not included
+    (exact for ``c = 0``)."""
+
+    def __init__(self, mbs, item: FEDeckItem, *, lane: str, speed: float, mass: float, k: float, c: float = 0.0,
+                 g: float = 9.81, entry_time: float = 0.0):
+        if item.kind != "modal":
+            raise SpecError("kind", item.kind, "the moving sprung mass is built on the modal deck item")
+        self.item, self.lane, self.v, self.t0 = item, lane, float(speed), float(entry_time)
+        self.k, self.c, self.W = float(k), float(c), float(mass) * float(g)
+        m = item.reduced.n_coordinates
+        self.vehicle = int(mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=1, referenceCoordinates=[0.0],
+                                                           initialCoordinates=[0.0], initialCoordinates_t=[0.0])))
+        self.n = m + 1
+        Mc = np.zeros((self.n, self.n))
+        Mc[-1, -1] = float(mass)
+        self.gv = np.zeros(self.n)
+        self.gv[-1] = -1.0
+        self.obj = add_object(mbs, eii.ObjectGenericODE2, nodeNumbers=[item.node, self.vehicle],
+                              massMatrix=_matrix_container(Mc), stiffnessMatrix=self._mc(self.k),
+                              dampingMatrix=self._mc(self.c), forceVector=[0.0] * self.n)
+
+    def _mc(self, factor):
+        return _matrix_container(factor * np.outer(self.gv, self.gv))
+
+    def place(self, mbs, t: float) -> None:
+        s = self.v * (t - self.t0)
+        phi = self.item.reduced.lane_vector(self.lane, s)
+        self.gv[:-1] = phi
+        mbs.SetObjectParameter(self.obj, "stiffnessMatrix", self._mc(self.k))
+        if self.c:
+            mbs.SetObjectParameter(self.obj, "dampingMatrix", self._mc(self.c))
+        mbs.SetObjectParameter(self.item.obj, "forceVector", (-self.W) * phi)
+
+
+def run_sprung_mass(reduced, *, lane: str, speed: float, mass: float, k: float, c: float = 0.0, duration: float,
+                    dt: float, fixed: Sequence, points: Dict[str, float], spectral_radius: float = 0.9,
+                    rel_tol: float = 1e-8) -> dict:
+    """A sprung mass (Yang-Yau) crossing the modal deck item with rigid supports ``fixed``; returns
+    ``time``, ``uy`` per named lane point, the vehicle's ``u`` and ``acceleration`` and the cost figures of
+    :func:`run_moving_force`."""
+    sc, mbs = new_system()
+    item = add_fe_deck(mbs, reduced, "modal")
+    fix_interface(mbs, item, fixed)
+    veh = MovingSpringOnFEDeck(mbs, item, lane=lane, speed=speed, mass=mass, k=k, c=c)
+    mbs.Assemble()
+    item.coord0 = int(mbs.systemData.GetNodeLTGODE2(item.node)[0])
+    iv = int(mbs.systemData.GetNodeLTGODE2(veh.vehicle)[0])
+    n_steps = int(round(duration / dt))
+    rows = {name: reduced.lane_vector(lane, s) for name, s in points.items()}
+    out_t = np.zeros(n_steps + 1)
+    out = {name: np.zeros(n_steps + 1) for name in points}
+    u, acc = np.zeros(n_steps + 1), np.zeros(n_steps + 1)
+    sl = slice(item.coord0, item.coord0 + reduced.n_coordinates)
+    state = {"k": -1, "py": 0.0}
+    clock = time.perf_counter
+
+    def pre(mbs_, t):
+        t0 = clock()
+        veh.place(mbs_, t)
+        state["py"] += clock() - t0
+        return True
+
+    def post(mbs_, t):
+        t0 = clock()
+        state["k"] += 1
+        kk = state["k"]
+        if 0 <= kk <= n_steps:
+            q = mbs_.systemData.GetODE2Coordinates()
+            out_t[kk] = t
+            for name, r in rows.items():
+                out[name][kk] = r @ q[sl]
+            u[kk] = q[iv]
+            acc[kk] = mbs_.systemData.GetODE2Coordinates_tt()[iv]
+        state["py"] += clock() - t0
+        return True
+
+    mbs.SetPreStepUserFunction(pre)
+    mbs.SetPostStepUserFunction(post)
+    settings = simulation_settings(end_time=duration, n_steps=n_steps, spectral_radius=spectral_radius,
+                                   rel_tol=rel_tol, abs_tol=1e-10 * max(veh.W, 1.0), max_discontinuous_iterations=3)
+    settings.timeIntegration.adaptiveStep = False
+    solver = exu.MainSolverImplicitSecondOrder()
+    import contextlib
+    import io
+
+    t0 = clock()
+    with contextlib.redirect_stdout(io.StringIO()):
+        solver.SolveSystem(mbs, settings)
+    wall = clock() - t0
+    steps = max(state["k"], 1)
+    return {"time": out_t, "uy": out, "u": u, "acceleration": acc, "settings": settings, "wall_s": wall,
+            "ms_per_step": 1e3 * wall / steps, "steps": steps, "n_coordinates": int(mbs.systemData.ODE2Size()),
+            "newton_iterations": int(solver.it.newtonStepsCount), "jacobian_updates": int(solver.it.newtonJacobiCount),
+            "python_s": state["py"], "solver": solver, "mbs": mbs, "system_container": sc}
 
 
 def run_moving_force(reduced, *, kind: str, lane: str, speed: float, force: float, duration: float, dt: float,

@@ -99,11 +99,9 @@ def _check_inp(path: str) -> None:
         raise SpecError("abaqus_inp", path, "no *Node section")
 
 
-def _read_triplets(fieldname: str, path: str, n: int):
-    """Matrix from ABAQUS coordinate text output (1-based 'row column value' per line), as Exudyn's
-    ``FEMinterface.Read*MatrixFromAbaqus`` reads it; a file that holds one triangle only is mirrored."""
-    import scipy.sparse as sp
-
+def _check_triplets(fieldname: str, path: str) -> None:
+    """Check every line of an ABAQUS coordinate matrix file (1-based 'row column value', what Exudyn's
+    ``FEMinterface.Read*MatrixFromAbaqus`` reads with ``numpy.loadtxt``); SpecError naming the first bad line."""
     with open(path, "r", errors="replace") as fh:
         for no, raw in enumerate(fh, start=1):
             f = raw.replace(",", " ").split()
@@ -115,7 +113,6 @@ def _read_triplets(fieldname: str, path: str, n: int):
                 ok = False
             if not ok:
                 raise SpecError(fieldname, f"{path}, line {no}: {raw.strip()!r}", "expected 'row column value' (1-based)")
-    return None
 
 
 def read_abaqus(inp: str, mass: str, stiffness: str, *, part: str = "Part-1", type_name: str = "Part"):
@@ -135,8 +132,8 @@ def read_abaqus(inp: str, mass: str, stiffness: str, *, part: str = "Part-1", ty
     import scipy.sparse as sp
 
     _check_inp(inp)
-    _read_triplets("mass_matrix", mass, 0)
-    _read_triplets("stiffness_matrix", stiffness, 0)
+    _check_triplets("mass_matrix", mass)
+    _check_triplets("stiffness_matrix", stiffness)
     with contextlib.redirect_stdout(io.StringIO()):
         from exudyn.FEM import FEMinterface
 
@@ -271,6 +268,35 @@ def supported_deck_frequencies(reduced, *, kind: str = "modal", fixed: Sequence 
     return vals[vals > 1e-6][:n]
 
 
+class _LanePath:
+    """Scalar, per-step location of a lane point: the two lane nodes around arc length ``s`` and the
+    rows ``factor * psi[3 i + axis]`` of the lane nodes (same rule as :meth:`FEDeckSpec.lane_weights`:
+    linear between lane nodes, nothing off the lane)."""
+
+    def __init__(self, reduced, lane: str, factor: float = 1.0, axis: int = 1):
+        nodes, arc = reduced.spec.lane_path(lane)
+        self.nodes = [int(i) for i in nodes]
+        self.arc = [float(a) for a in arc]
+        self.rows = float(factor) * np.asarray(reduced.psi)[3 * np.asarray(nodes) + axis]
+        self.zero = np.zeros(reduced.n_coordinates)
+
+    def locate(self, s: float):
+        """(k, xi) of the lane segment k holding s, or None off the lane."""
+        arc = self.arc
+        if not arc[0] <= s <= arc[-1]:
+            return None
+        k = min(max(bisect_right(arc, s) - 1, 0), len(arc) - 2)
+        return k, (s - arc[k]) / (arc[k + 1] - arc[k])
+
+    def vector(self, s: float) -> np.ndarray:
+        """factor * phi(s) (zero off the lane)."""
+        loc = self.locate(s)
+        if loc is None:
+            return self.zero
+        k, xi = loc
+        return (1.0 - xi) * self.rows[k] + xi * self.rows[k + 1]
+
+
 class MovingForceOnFEDeck:
     """A constant vertical force moving along a lane of the reduced deck, placed once per step.
 
@@ -281,40 +307,32 @@ class MovingForceOnFEDeck:
 
     def __init__(self, mbs, item: FEDeckItem, *, lane: str, speed: float, force: float, entry_time: float = 0.0):
         self.item, self.lane, self.v, self.F, self.t0 = item, lane, float(speed), float(force), float(entry_time)
-        spec = item.reduced.spec
-        nodes, arc = spec.lane_nodes[lane] if lane in spec.lane_nodes else spec._lane(lane)
-        self.nodes = [int(i) for i in nodes]
-        self.arc = [float(a) for a in arc]
-        # rows of psi of the lane nodes' vertical coordinates, pre-scaled by -F
-        self.rows = (-self.F) * np.asarray(item.reduced.psi)[3 * np.asarray(nodes) + 1]
-        self.zero = np.zeros(item.reduced.n_coordinates)
+        self.path = _LanePath(item.reduced, lane, factor=-self.F)  # rows pre-scaled by -F (downward)
         self.on = False
         if item.kind == "ffrf":
             self.marker = int(mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=item.obj,
-                                                                           meshNodeNumbers=self.nodes[:2],
+                                                                           meshNodeNumbers=self.path.nodes[:2],
                                                                            weightingFactors=[1.0, 0.0])))
             self.load = int(mbs.AddLoad(eii.LoadForceVector(markerNumber=self.marker, loadVector=[0.0, 0.0, 0.0])))
         self.calls = 0
 
     def place(self, mbs, t: float) -> None:
-        s = self.v * (t - self.t0)
-        arc = self.arc
-        on = arc[0] <= s <= arc[-1]
+        loc = self.path.locate(self.v * (t - self.t0))
         self.calls += 1
-        if not on:
+        if loc is None:
             if self.on:
                 if self.item.kind == "modal":
-                    mbs.SetObjectParameter(self.item.obj, "forceVector", self.zero)
+                    mbs.SetObjectParameter(self.item.obj, "forceVector", self.path.zero)
                 else:
                     mbs.SetLoadParameter(self.load, "loadVector", [0.0, 0.0, 0.0])
             self.on = False
             return
-        k = min(max(bisect_right(arc, s) - 1, 0), len(arc) - 2)
-        xi = (s - arc[k]) / (arc[k + 1] - arc[k])
+        k, xi = loc
         if self.item.kind == "modal":
-            mbs.SetObjectParameter(self.item.obj, "forceVector", (1.0 - xi) * self.rows[k] + xi * self.rows[k + 1])
+            rows = self.path.rows
+            mbs.SetObjectParameter(self.item.obj, "forceVector", (1.0 - xi) * rows[k] + xi * rows[k + 1])
         else:
-            mbs.SetMarkerParameter(self.marker, "meshNodeNumbers", [self.nodes[k], self.nodes[k + 1]])
+            mbs.SetMarkerParameter(self.marker, "meshNodeNumbers", [self.path.nodes[k], self.path.nodes[k + 1]])
             mbs.SetMarkerParameter(self.marker, "weightingFactors", [1.0 - xi, xi])
             if not self.on:
                 mbs.SetLoadParameter(self.load, "loadVector", [0.0, -self.F, 0.0])
@@ -337,6 +355,7 @@ class MovingSpringOnFEDeck:
             raise SpecError("kind", item.kind, "the moving sprung mass is built on the modal deck item")
         self.item, self.lane, self.v, self.t0 = item, lane, float(speed), float(entry_time)
         self.k, self.c, self.W = float(k), float(c), float(mass) * float(g)
+        self.path = _LanePath(item.reduced, lane)
         m = item.reduced.n_coordinates
         self.vehicle = int(mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=1, referenceCoordinates=[0.0],
                                                            initialCoordinates=[0.0], initialCoordinates_t=[0.0])))
@@ -353,8 +372,7 @@ class MovingSpringOnFEDeck:
         return _matrix_container(factor * np.outer(self.gv, self.gv))
 
     def place(self, mbs, t: float) -> None:
-        s = self.v * (t - self.t0)
-        phi = self.item.reduced.lane_vector(self.lane, s)
+        phi = self.path.vector(self.v * (t - self.t0))
         self.gv[:-1] = phi
         mbs.SetObjectParameter(self.obj, "stiffnessMatrix", self._mc(self.k))
         if self.c:

@@ -316,10 +316,11 @@ class FEDeckSpec:
 
     def lane_length(self, lane: str) -> float:
         """Length [m] of the lane between its first and last lane node."""
-        s = self._lane(lane)[1]
+        s = self.lane_path(lane)[1]
         return float(s[-1] - s[0])
 
-    def _lane(self, lane: str):
+    def lane_path(self, lane: str):
+        """(node indices, arc length of each node [m]) of the lane, in travel order."""
         try:
             return self.lane_nodes[lane]
         except KeyError:
@@ -332,7 +333,7 @@ class FEDeckSpec:
         it (linear interpolation along the node line); ``wi = wj = 0`` off the lane (before its first or
         after its last node), so a load there acts on nothing.
         """
-        nodes, arc = self._lane(lane)
+        nodes, arc = self.lane_path(lane)
         s = np.atleast_1d(np.asarray(s, dtype=float))
         k = np.clip(np.searchsorted(arc, s, side="right") - 1, 0, arc.size - 2)
         xi = (s - arc[k]) / (arc[k + 1] - arc[k])

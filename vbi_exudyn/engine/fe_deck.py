@@ -340,59 +340,85 @@ class MovingForceOnFEDeck:
 
 
 class MovingSpringOnFEDeck:
-    """A sprung mass riding a lane of the modal deck item: suspension spring ``k`` (and dashpot ``c``)
-    between the mass coordinate ``u`` and the lane point ``w_c = phi(x(t)) @ q``, as one linear coupling
-    ``ObjectGenericODE2`` over [modal node, vehicle node] with ``K_c = k g g^T``, ``C_c = c g g^T``,
-    ``g = [phi(x), -1]``, set once per step (analytic Jacobian, no Python user function); the static wheel
-    load ``M g`` moves over the deck as ``forceVector``. ``u`` is measured from the static equilibrium on a
-    rigid road (the spring pre-compressed by ``M g``), as in Yang & Yau (1997). Off the lane ``phi = 0``:
-    the mass rides a rigid road. The convective term ``v phi'(x) q`` of the dashpot is not included
-    (exact for ``c = 0``)."""
+    """A sprung mass riding a lane of the deck item; ``u`` is measured from the static equilibrium on a
+    rigid road (the spring pre-compressed by ``M g``), as in Yang & Yau (1997), so the static wheel load
+    ``M g`` moves over the deck as a force and the spring carries the dynamic part.
+
+    * modal item: suspension spring ``k`` (and dashpot ``c``) between the mass coordinate ``u`` and the lane
+      point ``w_c = phi(x(t)) @ q`` as one linear coupling ``ObjectGenericODE2`` over [modal node, vehicle
+      node] with ``K_c = k g g^T``, ``C_c = c g g^T``, ``g = [phi(x), -1]``, set once per step (analytic
+      Jacobian, no Python user function); ``M g`` enters the deck's ``forceVector``.
+    * FFRF item: a ``MarkerSuperElementPosition`` on the two lane nodes around x (nodes and weights set per
+      step), an ``ObjectConnectorCartesianSpringDamper`` (stiffness ``[0, k, 0]``) to a mass point, and
+      ``M g`` as a ``LoadForceVector`` on the same marker (exudyn notes Q2).
+
+    Beyond the lane ends the contact point stays at the end node (a bearing node, i.e. the rigid road for
+    rigid supports). The convective term ``v phi'(x) q`` of the dashpot is not included (exact for c = 0)."""
 
     def __init__(self, mbs, item: FEDeckItem, *, lane: str, speed: float, mass: float, k: float, c: float = 0.0,
                  g: float = 9.81, entry_time: float = 0.0):
-        if item.kind != "modal":
-            raise SpecError("kind", item.kind, "the moving sprung mass is built on the modal deck item")
         self.item, self.lane, self.v, self.t0 = item, lane, float(speed), float(entry_time)
         self.k, self.c, self.W = float(k), float(c), float(mass) * float(g)
         self.path = _LanePath(item.reduced, lane)
         m = item.reduced.n_coordinates
-        self.vehicle = int(mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=1, referenceCoordinates=[0.0],
-                                                           initialCoordinates=[0.0], initialCoordinates_t=[0.0])))
-        self.n = m + 1
-        Mc = np.zeros((self.n, self.n))
-        Mc[-1, -1] = float(mass)
-        self.gv = np.zeros(self.n)
-        self.gv[-1] = -1.0
-        self.obj = add_object(mbs, eii.ObjectGenericODE2, nodeNumbers=[item.node, self.vehicle],
-                              massMatrix=_matrix_container(Mc), stiffnessMatrix=self._mc(self.k),
-                              dampingMatrix=self._mc(self.c), forceVector=[0.0] * self.n)
+        if item.kind == "modal":
+            self.vehicle = int(mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=1, referenceCoordinates=[0.0],
+                                                               initialCoordinates=[0.0], initialCoordinates_t=[0.0])))
+            self.vehicle_coordinate = 0
+            self.n = m + 1
+            Mc = np.zeros((self.n, self.n))
+            Mc[-1, -1] = float(mass)
+            self.gv = np.zeros(self.n)
+            self.gv[-1] = -1.0
+            self.obj = add_object(mbs, eii.ObjectGenericODE2, nodeNumbers=[item.node, self.vehicle],
+                                  massMatrix=_matrix_container(Mc), stiffnessMatrix=self._mc(self.k),
+                                  dampingMatrix=self._mc(self.c), forceVector=[0.0] * self.n)
+        else:
+            x0 = self.path.arc[0]
+            self.vehicle = int(mbs.AddNode(eii.NodePoint(referenceCoordinates=[x0, 0.0, 0.0])))
+            self.vehicle_coordinate = 1
+            add_object(mbs, eii.MassPoint, nodeNumber=self.vehicle, mass=float(mass))
+            self.marker = int(mbs.AddMarker(eii.MarkerSuperElementPosition(bodyNumber=item.obj,
+                                                                           meshNodeNumbers=self.path.nodes[:2],
+                                                                           weightingFactors=[1.0, 0.0])))
+            mv = int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=self.vehicle)))
+            self.obj = add_object(mbs, eii.ObjectConnectorCartesianSpringDamper, markerNumbers=[self.marker, mv],
+                                  stiffness=[0.0, self.k, 0.0], damping=[0.0, self.c, 0.0])
+            mbs.AddLoad(eii.LoadForceVector(markerNumber=self.marker, loadVector=[0.0, -self.W, 0.0]))
 
     def _mc(self, factor):
         return _matrix_container(factor * np.outer(self.gv, self.gv))
 
     def place(self, mbs, t: float) -> None:
-        phi = self.path.vector(self.v * (t - self.t0))
-        self.gv[:-1] = phi
-        mbs.SetObjectParameter(self.obj, "stiffnessMatrix", self._mc(self.k))
-        if self.c:
-            mbs.SetObjectParameter(self.obj, "dampingMatrix", self._mc(self.c))
-        mbs.SetObjectParameter(self.item.obj, "forceVector", (-self.W) * phi)
+        arc = self.path.arc
+        s = min(max(self.v * (t - self.t0), arc[0]), arc[-1])
+        if self.item.kind == "modal":
+            phi = self.path.vector(s)
+            self.gv[:-1] = phi
+            mbs.SetObjectParameter(self.obj, "stiffnessMatrix", self._mc(self.k))
+            if self.c:
+                mbs.SetObjectParameter(self.obj, "dampingMatrix", self._mc(self.c))
+            mbs.SetObjectParameter(self.item.obj, "forceVector", (-self.W) * phi)
+        else:
+            k, xi = self.path.locate(s)
+            mbs.SetMarkerParameter(self.marker, "meshNodeNumbers", [self.path.nodes[k], self.path.nodes[k + 1]])
+            mbs.SetMarkerParameter(self.marker, "weightingFactors", [1.0 - xi, xi])
 
 
 def run_sprung_mass(reduced, *, lane: str, speed: float, mass: float, k: float, c: float = 0.0, duration: float,
+                    kind: str = "modal",
                     dt: float, fixed: Sequence, points: Dict[str, float], spectral_radius: float = 0.9,
                     rel_tol: float = 1e-8) -> dict:
-    """A sprung mass (Yang-Yau) crossing the modal deck item with rigid supports ``fixed``; returns
+    """A sprung mass (Yang-Yau) crossing the deck item ``kind`` with rigid supports ``fixed``; returns
     ``time``, ``uy`` per named lane point, the vehicle's ``u`` and ``acceleration`` and the cost figures of
     :func:`run_moving_force`."""
     sc, mbs = new_system()
-    item = add_fe_deck(mbs, reduced, "modal")
+    item = add_fe_deck(mbs, reduced, kind)
     fix_interface(mbs, item, fixed)
     veh = MovingSpringOnFEDeck(mbs, item, lane=lane, speed=speed, mass=mass, k=k, c=c)
     mbs.Assemble()
     item.coord0 = int(mbs.systemData.GetNodeLTGODE2(item.node)[0])
-    iv = int(mbs.systemData.GetNodeLTGODE2(veh.vehicle)[0])
+    iv = int(mbs.systemData.GetNodeLTGODE2(veh.vehicle)[veh.vehicle_coordinate])
     n_steps = int(round(duration / dt))
     rows = {name: reduced.lane_vector(lane, s) for name, s in points.items()}
     out_t = np.zeros(n_steps + 1)

@@ -8,6 +8,9 @@ F = 56.4 kN) crossing a simply supported girder at ``--speed-kmh`` (default 100 
   ``ObjectFFRFreducedOrder`` (floating frame fixed to the ground),
 * ``modal`` -- the same reduced deck as a linear modal ``ObjectGenericODE2`` (constant M, K, C).
 
+and the Yang-Yau sprung mass (``models/benchmarks/yang_yau.py``: the moving contact; ANCF with the project's
+unilateral contact, the reduced items with a spring to the lane point updated per step).
+
 Each case ``--repeat`` times, interleaved, best wall time kept. Printed: coordinates, ms/step, Newton
 iterations per step, Jacobian updates, the Python share (PreStep/PostStep hooks), the error vs Frýba
 (peak and history), the cost of one right-hand side / Newton Jacobian / mass matrix evaluation (where the
@@ -28,14 +31,16 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))  # the closed-form reference lives with the tests
 
 import vbi_exudyn as vx  # noqa: E402
-from vbi_exudyn.engine.fe_deck import evaluation_costs, run_moving_force  # noqa: E402
+from vbi_exudyn.engine.fe_deck import evaluation_costs, run_moving_force, run_sprung_mass  # noqa: E402
 from vbi_exudyn.fe_deck import prismatic_girder, reduce_deck  # noqa: E402
 from vbi_exudyn.model_script import build_from_script  # noqa: E402
 from reference.beam_closed_form import fryba_moving_force  # noqa: E402
+from reference.vbi_modal import sprung_mass_modal  # noqa: E402
 
 L, EI, M_BEAM, EA = 25.0, 2.87e9 * 2.9, 2303.0, 5.74e9
 F = 5750.0 * 9.81
 SUPPORTS = [("A1", "x"), ("A1", "y"), ("A1", "z"), ("A2", "y"), ("A2", "z")]
+MV, KV = 5750.0, 1.595e6
 
 
 def errors(t, w, v):
@@ -64,6 +69,38 @@ def run_reduced(red, kind, v, dt):
     return {"case": kind, "coords": out["n_coordinates"], "wall": out["wall_s"], "steps": out["steps"],
             "newton": out["newton_iterations"], "jac": out["jacobian_updates"], "py": out["python_s"],
             "peak": pe, "hist": he, **costs}
+
+
+def yy_errors(t, w, a, v, ref_cache={}):
+    if v not in ref_cache:
+        ref_cache[v] = sprung_mass_modal(L, EI, M_BEAM, MV, KV, 0.0, v, t_end=L / v, dt_out=1e-3, n_modes=10,
+                                         g=9.81, rtol=1e-8)
+    ref = ref_cache[v]
+    n = min(len(t), len(ref["beam_deflection"]))
+    return (w[:n].min() / ref["beam_deflection"][:n].min() - 1.0,
+            np.abs(a[:n]).max() / np.abs(ref["vehicle_acceleration"][:n]).max() - 1.0)
+
+
+def run_ancf_sprung(v, dt, elements=20):
+    sc = build_from_script(str(ROOT / "models/benchmarks/yang_yau.py"),
+                           {"speed_kmh": v * 3.6, "kv": KV, "Mv": MV, "cv": 0.0, "elements": elements,
+                            "contact": "unilateral", "dt": dt})[0]
+    model = vx.compile_scenario(sc)
+    res = model.run()
+    m = res.meta
+    pe, ae = yy_errors(res.time, res["deck/x=12.5/uy"], res["vehicle/sprung_mass/body/ay"], v)
+    return {"case": f"ancf ({elements} el)", "coords": m["n_coordinates"], "wall": m["wall_time_s"], "steps": m["steps"],
+            "newton": m["newton_iterations"], "jac": m["jacobian_updates"], "py": m["python_callback_s"],
+            "peak": pe, "hist": ae}
+
+
+def run_reduced_sprung(red, kind, v, dt):
+    out = run_sprung_mass(red, kind=kind, lane="L1", speed=v, mass=MV, k=KV, duration=L / v, dt=dt, fixed=SUPPORTS,
+                          points={"mid": L / 2})
+    pe, ae = yy_errors(out["time"], out["uy"]["mid"], out["acceleration"], v)
+    return {"case": kind, "coords": out["n_coordinates"], "wall": out["wall_s"], "steps": out["steps"],
+            "newton": out["newton_iterations"], "jac": out["jacobian_updates"], "py": out["python_s"],
+            "peak": pe, "hist": ae}
 
 
 def main(argv=None):
@@ -99,14 +136,32 @@ def main(argv=None):
                 best[r["case"]] = r
     print(f"\nFrýba moving force at {a.speed_kmh:g} km/h, dt {a.dt * 1e3:g} ms, best of {a.repeat}:")
     print(f"{'deck item':<14} {'coords':>6} {'ms/step':>8} {'Newton/step':>11} {'Jacobians':>9} {'Python':>7} "
-          f"{'peak err':>9} {'hist err':>9} {'RHS [us]':>9} {'Jac [us]':>9} {'M [us]':>8}")
+          f"{'C++ us/st':>9} {'peak err':>9} {'hist err':>9} {'RHS [us]':>9} {'Jac [us]':>9} {'M [us]':>8}")
     for r in best.values():
         print(f"{r['case']:<14} {r['coords']:>6} {1e3 * r['wall'] / r['steps']:>8.4f} {r['newton'] / r['steps']:>11.2f} "
-              f"{r['jac']:>9d} {100 * r['py'] / r['wall']:>6.1f}% {100 * r['peak']:>+8.3f}% {100 * r['hist']:>8.3f}% "
-              f"{r['rhs_us']:>9.2f} {r['jacobian_us']:>9.2f} {r['mass_matrix_us']:>8.2f}")
+              f"{r['jac']:>9d} {100 * r['py'] / r['wall']:>6.1f}% {1e6 * (r['wall'] - r['py']) / r['steps']:>9.1f} "
+              f"{100 * r['peak']:>+8.3f}% {100 * r['hist']:>8.3f}% {r['rhs_us']:>9.2f} {r['jacobian_us']:>9.2f} {r['mass_matrix_us']:>8.2f}")
     anc = best[next(k for k in best if k.startswith("ancf"))]
     for k in ("ffrf", "modal"):
         print(f"ancf / {k} wall per step: {anc['wall'] / anc['steps'] / (best[k]['wall'] / best[k]['steps']):.2f}x")
+
+    # Yang-Yau sprung mass (the moving contact): ANCF with the project's unilateral contact vs both items
+    best_s = {}
+    for _ in range(a.repeat):
+        for r in (run_ancf_sprung(v, a.dt), run_reduced_sprung(red, "ffrf", v, a.dt),
+                  run_reduced_sprung(red, "modal", v, a.dt)):
+            if r["case"] not in best_s or r["wall"] < best_s[r["case"]]["wall"]:
+                best_s[r["case"]] = r
+    print(f"\nYang-Yau sprung mass at {a.speed_kmh:g} km/h, dt {a.dt * 1e3:g} ms, best of {a.repeat}:")
+    print(f"{'deck item':<14} {'coords':>6} {'ms/step':>8} {'Newton/step':>11} {'Jacobians':>9} {'Python':>7} "
+          f"{'C++ us/st':>9} {'peak err':>9} {'acc err':>9}")
+    for r in best_s.values():
+        print(f"{r['case']:<14} {r['coords']:>6} {1e3 * r['wall'] / r['steps']:>8.4f} {r['newton'] / r['steps']:>11.2f} "
+              f"{r['jac']:>9d} {100 * r['py'] / r['wall']:>6.1f}% {1e6 * (r['wall'] - r['py']) / r['steps']:>9.1f} "
+              f"{100 * r['peak']:>+8.3f}% {100 * r['hist']:>+8.3f}%")
+    anc = best_s[next(k for k in best_s if k.startswith("ancf"))]
+    for k in ("ffrf", "modal"):
+        print(f"ancf / {k} wall per step: {anc['wall'] / anc['steps'] / (best_s[k]['wall'] / best_s[k]['steps']):.2f}x")
     print(f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
     return best
 

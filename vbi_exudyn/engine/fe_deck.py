@@ -6,7 +6,9 @@ Two items for one :class:`~vbi_exudyn.fe_deck.reduction.ReducedDeck` (``u = Psi 
 * ``"modal"`` -- a linear modal superelement: one ``NodeGenericODE2`` with the m reduced coordinates and
   one ``ObjectGenericODE2`` with the constant reduced ``massMatrix``, ``stiffnessMatrix`` and
   ``dampingMatrix`` (dense ``MatrixContainer``); its Jacobian is ``K + c C`` (+ ``M``), assembled by Exudyn
-  from the constant matrices, no numerical differentiation. A moving force enters as the object's
+  from the constant matrices. A ``jacobianUserFunction`` returning the zero Jacobian of the remaining
+  (given) force switches off Exudyn's numerical differentiation of the object (20x cheaper Jacobian,
+  :func:`_constant_matrix_jacobian`). A moving force enters as the object's
   ``forceVector = phi(x(t)) F``, one vector set per step (no Python user function). Valid because a bridge
   deck needs no floating frame: its rigid motion comes only through the bearings, and the bearings attach
   to the interface coordinates (the first ``n_interface`` reduced coordinates, absolute displacements).
@@ -184,6 +186,20 @@ def _matrix_container(a):
     return mc
 
 
+def _constant_matrix_jacobian(n: int):
+    """``jacobianUserFunction`` of an ``ObjectGenericODE2`` whose right-hand side beyond its constant K and C
+    is a given ``forceVector``: the Jacobian of that force is zero, and Exudyn adds K and C itself
+    (Exudyn docs, ObjectGenericODE2). Without it Exudyn also differentiates the RHS numerically (n extra
+    RHS evaluations per Jacobian: measured 380 vs 17.5 us for 36 coordinates, 6.6 vs 0.34 ms for 126, with
+    the same Jacobian to 1e-16). Called only when the solver updates its Jacobian, not per step."""
+    zero = np.zeros((n, n))
+
+    def jacobian(mbs, t, itemNumber, q, q_t, fODE2, fODE2_t):
+        return zero
+
+    return jacobian
+
+
 def add_fe_deck(mbs, reduced, kind: str = "modal", name: str = "fe_deck") -> FEDeckItem:
     """Add the reduced deck to ``mbs`` as ``kind`` ("modal" or "ffrf"; see the module docstring)."""
     if kind not in KINDS:
@@ -193,10 +209,11 @@ def add_fe_deck(mbs, reduced, kind: str = "modal", name: str = "fe_deck") -> FED
     if kind == "modal":
         node = int(mbs.AddNode(eii.NodeGenericODE2(numberOfODE2Coordinates=m, referenceCoordinates=[0.0] * m,
                                                    initialCoordinates=[0.0] * m, initialCoordinates_t=[0.0] * m)))
+        jac = _constant_matrix_jacobian(m)
         obj = add_object(mbs, eii.ObjectGenericODE2, nodeNumbers=[node], massMatrix=_matrix_container(reduced.M),
                          stiffnessMatrix=_matrix_container(reduced.K), dampingMatrix=_matrix_container(reduced.C),
-                         forceVector=[0.0] * m)
-        item = FEDeckItem(kind=kind, reduced=reduced, node=node, obj=obj)
+                         forceVector=[0.0] * m, jacobianUserFunction=jac)
+        item = FEDeckItem(kind=kind, reduced=reduced, node=node, obj=obj, extra={"jacobian": jac})
     else:
         import contextlib
         import io
@@ -370,9 +387,11 @@ class MovingSpringOnFEDeck:
             Mc[-1, -1] = float(mass)
             self.gv = np.zeros(self.n)
             self.gv[-1] = -1.0
+            self._jac = _constant_matrix_jacobian(self.n)
             self.obj = add_object(mbs, eii.ObjectGenericODE2, nodeNumbers=[item.node, self.vehicle],
                                   massMatrix=_matrix_container(Mc), stiffnessMatrix=self._mc(self.k),
-                                  dampingMatrix=self._mc(self.c), forceVector=[0.0] * self.n)
+                                  dampingMatrix=self._mc(self.c), forceVector=[0.0] * self.n,
+                                  jacobianUserFunction=self._jac)
         else:
             x0 = self.path.arc[0]
             self.vehicle = int(mbs.AddNode(eii.NodePoint(referenceCoordinates=[x0, 0.0, 0.0])))

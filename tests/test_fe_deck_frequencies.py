@@ -113,3 +113,20 @@ def test_exudyn_items_on_elastic_bearings_vs_full_fe_model(kind):
     # of the fixed-interface basis. Tolerance 1e-4
     assert ref[0] < 0.99 * simply_supported_frequencies(L, EI, M_BEAM, 1)[0]
     np.testing.assert_allclose(f, ref, rtol=1e-4)
+
+
+@pytest.mark.parametrize("method", ["craig_bampton", "free_free"])
+@pytest.mark.parametrize("count", [{"n_modes": 8}, {"cutoff_frequency": 60.0}])
+def test_sparse_eigen_path_matches_dense(monkeypatch, method, count):
+    """Large models use shift-invert Lanczos (ARPACK) instead of LAPACK: same modes, same reduced deck."""
+    import vbi_exudyn.fe_deck.reduction as R
+
+    spec = girder(reduction=method, **count)
+    dense = reduce_deck(spec)
+    monkeypatch.setattr(R, "DENSE_LIMIT", 10)
+    sparse = reduce_deck(spec)
+    assert sparse.n_normal_modes == dense.n_normal_modes
+    # measured: kept normal modes <= 1e-12 relative; supported reduced deck <= 1.0e-8 (free-free: the attachment
+    # modes' orthonormalisation); tolerance 1e-8 / 1e-6
+    np.testing.assert_allclose(sparse.normal_frequencies, dense.normal_frequencies, rtol=1e-8, atol=1e-8)
+    np.testing.assert_allclose(sparse.frequencies(SUPPORTS, n=8), dense.frequencies(SUPPORTS, n=8), rtol=1e-6)

@@ -89,18 +89,42 @@ def run_ancf_sprung(v, dt, elements=20):
     res = model.run()
     m = res.meta
     pe, ae = yy_errors(res.time, res["deck/x=12.5/uy"], res["vehicle/sprung_mass/body/ay"], v)
+    costs = evaluation_costs(model._mbs, model._settings)
     return {"case": f"ancf ({elements} el)", "coords": m["n_coordinates"], "wall": m["wall_time_s"], "steps": m["steps"],
             "newton": m["newton_iterations"], "jac": m["jacobian_updates"], "py": m["python_callback_s"],
-            "peak": pe, "hist": ae}
+            "peak": pe, "hist": ae, **costs}
 
 
 def run_reduced_sprung(red, kind, v, dt):
     out = run_sprung_mass(red, kind=kind, lane="L1", speed=v, mass=MV, k=KV, duration=L / v, dt=dt, fixed=SUPPORTS,
                           points={"mid": L / 2})
     pe, ae = yy_errors(out["time"], out["uy"]["mid"], out["acceleration"], v)
+    costs = evaluation_costs(out["mbs"], out["settings"])
     return {"case": kind, "coords": out["n_coordinates"], "wall": out["wall_s"], "steps": out["steps"],
             "newton": out["newton_iterations"], "jac": out["jacobian_updates"], "py": out["python_s"],
-            "peak": pe, "hist": ae}
+            "peak": pe, "hist": ae, **costs}
+
+
+def compare(title, err_label, repeat, cases):
+    """Run the cases ``repeat`` times interleaved, keep each one's best wall time, print one table."""
+    best = {}
+    for _ in range(repeat):
+        for case in cases:
+            r = case()
+            if r["case"] not in best or r["wall"] < best[r["case"]]["wall"]:
+                best[r["case"]] = r
+    print(f"\n{title}, best of {repeat}:")
+    print(f"{'deck item':<14} {'coords':>6} {'ms/step':>8} {'Newton/step':>11} {'Jacobians':>9} {'Python':>7} "
+          f"{'C++ us/st':>9} {'peak err':>9} {err_label:>9} {'RHS [us]':>9} {'Jac [us]':>9} {'M [us]':>8}")
+    for r in best.values():
+        print(f"{r['case']:<14} {r['coords']:>6} {1e3 * r['wall'] / r['steps']:>8.4f} {r['newton'] / r['steps']:>11.2f} "
+              f"{r['jac']:>9d} {100 * r['py'] / r['wall']:>6.1f}% {1e6 * (r['wall'] - r['py']) / r['steps']:>9.1f} "
+              f"{100 * r['peak']:>+8.3f}% {100 * r['hist']:>+8.3f}% {r['rhs_us']:>9.2f} {r['jacobian_us']:>9.2f} "
+              f"{r['mass_matrix_us']:>8.2f}")
+    anc = best[next(k for k in best if k.startswith("ancf"))]
+    for k in ("ffrf", "modal"):
+        print(f"ancf / {k} wall per step: {anc['wall'] / anc['steps'] / (best[k]['wall'] / best[k]['steps']):.2f}x")
+    return best
 
 
 def main(argv=None):
@@ -129,41 +153,15 @@ def main(argv=None):
           f"({red.n_interface} interface + {red.n_normal_modes} modes <= {a.cutoff:g} Hz); basis + reduced matrices "
           f"{red.nbytes / 1024:.1f} kB, peak Python memory of spec + reduction {peak_mem / 2**20:.1f} MB")
 
-    best = {}
-    for _ in range(a.repeat):
-        for r in (run_ancf(v, a.dt), run_reduced(red, "ffrf", v, a.dt), run_reduced(red, "modal", v, a.dt)):
-            if r["case"] not in best or r["wall"] < best[r["case"]]["wall"]:
-                best[r["case"]] = r
-    print(f"\nFrýba moving force at {a.speed_kmh:g} km/h, dt {a.dt * 1e3:g} ms, best of {a.repeat}:")
-    print(f"{'deck item':<14} {'coords':>6} {'ms/step':>8} {'Newton/step':>11} {'Jacobians':>9} {'Python':>7} "
-          f"{'C++ us/st':>9} {'peak err':>9} {'hist err':>9} {'RHS [us]':>9} {'Jac [us]':>9} {'M [us]':>8}")
-    for r in best.values():
-        print(f"{r['case']:<14} {r['coords']:>6} {1e3 * r['wall'] / r['steps']:>8.4f} {r['newton'] / r['steps']:>11.2f} "
-              f"{r['jac']:>9d} {100 * r['py'] / r['wall']:>6.1f}% {1e6 * (r['wall'] - r['py']) / r['steps']:>9.1f} "
-              f"{100 * r['peak']:>+8.3f}% {100 * r['hist']:>8.3f}% {r['rhs_us']:>9.2f} {r['jacobian_us']:>9.2f} {r['mass_matrix_us']:>8.2f}")
-    anc = best[next(k for k in best if k.startswith("ancf"))]
-    for k in ("ffrf", "modal"):
-        print(f"ancf / {k} wall per step: {anc['wall'] / anc['steps'] / (best[k]['wall'] / best[k]['steps']):.2f}x")
-
+    fryba = compare(f"Frýba moving force at {a.speed_kmh:g} km/h, dt {a.dt * 1e3:g} ms", "hist err", a.repeat,
+                    [lambda: run_ancf(v, a.dt), lambda: run_reduced(red, "ffrf", v, a.dt),
+                     lambda: run_reduced(red, "modal", v, a.dt)])
     # Yang-Yau sprung mass (the moving contact): ANCF with the project's unilateral contact vs both items
-    best_s = {}
-    for _ in range(a.repeat):
-        for r in (run_ancf_sprung(v, a.dt), run_reduced_sprung(red, "ffrf", v, a.dt),
-                  run_reduced_sprung(red, "modal", v, a.dt)):
-            if r["case"] not in best_s or r["wall"] < best_s[r["case"]]["wall"]:
-                best_s[r["case"]] = r
-    print(f"\nYang-Yau sprung mass at {a.speed_kmh:g} km/h, dt {a.dt * 1e3:g} ms, best of {a.repeat}:")
-    print(f"{'deck item':<14} {'coords':>6} {'ms/step':>8} {'Newton/step':>11} {'Jacobians':>9} {'Python':>7} "
-          f"{'C++ us/st':>9} {'peak err':>9} {'acc err':>9}")
-    for r in best_s.values():
-        print(f"{r['case']:<14} {r['coords']:>6} {1e3 * r['wall'] / r['steps']:>8.4f} {r['newton'] / r['steps']:>11.2f} "
-              f"{r['jac']:>9d} {100 * r['py'] / r['wall']:>6.1f}% {1e6 * (r['wall'] - r['py']) / r['steps']:>9.1f} "
-              f"{100 * r['peak']:>+8.3f}% {100 * r['hist']:>+8.3f}%")
-    anc = best_s[next(k for k in best_s if k.startswith("ancf"))]
-    for k in ("ffrf", "modal"):
-        print(f"ancf / {k} wall per step: {anc['wall'] / anc['steps'] / (best_s[k]['wall'] / best_s[k]['steps']):.2f}x")
+    compare(f"Yang-Yau sprung mass at {a.speed_kmh:g} km/h, dt {a.dt * 1e3:g} ms", "acc err", a.repeat,
+            [lambda: run_ancf_sprung(v, a.dt), lambda: run_reduced_sprung(red, "ffrf", v, a.dt),
+             lambda: run_reduced_sprung(red, "modal", v, a.dt)])
     print(f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
-    return best
+    return fryba
 
 
 if __name__ == "__main__":

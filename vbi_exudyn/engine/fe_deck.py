@@ -424,53 +424,50 @@ class MovingSpringOnFEDeck:
             mbs.SetMarkerParameter(self.marker, "weightingFactors", [1.0 - xi, xi])
 
 
-def run_sprung_mass(reduced, *, lane: str, speed: float, mass: float, k: float, c: float = 0.0, duration: float,
-                    kind: str = "modal",
-                    dt: float, fixed: Sequence, points: Dict[str, float], spectral_radius: float = 0.9,
-                    rel_tol: float = 1e-8) -> dict:
-    """A sprung mass (Yang-Yau) crossing the deck item ``kind`` with rigid supports ``fixed``; returns
-    ``time``, ``uy`` per named lane point, the vehicle's ``u`` and ``acceleration`` and the cost figures of
-    :func:`run_moving_force`."""
-    sc, mbs = new_system()
-    item = add_fe_deck(mbs, reduced, kind)
-    fix_interface(mbs, item, fixed)
-    veh = MovingSpringOnFEDeck(mbs, item, lane=lane, speed=speed, mass=mass, k=k, c=c)
+def _run(sc, mbs, item: FEDeckItem, place, *, duration: float, dt: float, lane: str, points: Dict[str, float],
+         load_scale: float, spectral_radius: float, rel_tol: float, vehicle: tuple = None) -> dict:
+    """Integrate a built FE-deck system at fixed step ``dt``: ``place(mbs, t)`` in PreStep, the lane points'
+    ``uy`` (and the displacement and acceleration of the ``vehicle`` = (node, coordinate)) recorded in
+    PostStep."""
     mbs.Assemble()
     item.coord0 = int(mbs.systemData.GetNodeLTGODE2(item.node)[0])
-    iv = int(mbs.systemData.GetNodeLTGODE2(veh.vehicle)[veh.vehicle_coordinate])
+    vehicle_row = None if vehicle is None else int(mbs.systemData.GetNodeLTGODE2(vehicle[0])[vehicle[1]])
+    reduced = item.reduced
     n_steps = int(round(duration / dt))
     rows = {name: reduced.lane_vector(lane, s) for name, s in points.items()}
     out_t = np.zeros(n_steps + 1)
     out = {name: np.zeros(n_steps + 1) for name in points}
     u, acc = np.zeros(n_steps + 1), np.zeros(n_steps + 1)
     sl = slice(item.coord0, item.coord0 + reduced.n_coordinates)
-    state = {"k": -1, "py": 0.0}
+    state = {"k": -1, "py": 0.0}  # Exudyn calls PostStep once for the initial state (t = 0)
     clock = time.perf_counter
 
     def pre(mbs_, t):
         t0 = clock()
-        veh.place(mbs_, t)
+        place(mbs_, t)  # Exudyn passes the step's end time (measured), where the loads are evaluated
         state["py"] += clock() - t0
         return True
 
     def post(mbs_, t):
         t0 = clock()
         state["k"] += 1
-        kk = state["k"]
-        if 0 <= kk <= n_steps:
+        k = state["k"]
+        if 0 <= k <= n_steps:
             q = mbs_.systemData.GetODE2Coordinates()
-            out_t[kk] = t
+            out_t[k] = t
             for name, r in rows.items():
-                out[name][kk] = r @ q[sl]
-            u[kk] = q[iv]
-            acc[kk] = mbs_.systemData.GetODE2Coordinates_tt()[iv]
+                out[name][k] = r @ q[sl]
+            if vehicle_row is not None:
+                u[k] = q[vehicle_row]
+                acc[k] = mbs_.systemData.GetODE2Coordinates_tt()[vehicle_row]
         state["py"] += clock() - t0
         return True
 
     mbs.SetPreStepUserFunction(pre)
     mbs.SetPostStepUserFunction(post)
     settings = simulation_settings(end_time=duration, n_steps=n_steps, spectral_radius=spectral_radius,
-                                   rel_tol=rel_tol, abs_tol=1e-10 * max(veh.W, 1.0), max_discontinuous_iterations=3)
+                                   rel_tol=rel_tol, abs_tol=1e-10 * max(abs(load_scale), 1.0),
+                                   max_discontinuous_iterations=3)
     settings.timeIntegration.adaptiveStep = False
     solver = exu.MainSolverImplicitSecondOrder()
     import contextlib
@@ -480,11 +477,27 @@ def run_sprung_mass(reduced, *, lane: str, speed: float, mass: float, k: float, 
     with contextlib.redirect_stdout(io.StringIO()):
         solver.SolveSystem(mbs, settings)
     wall = clock() - t0
-    steps = max(state["k"], 1)
-    return {"time": out_t, "uy": out, "u": u, "acceleration": acc, "settings": settings, "wall_s": wall,
-            "ms_per_step": 1e3 * wall / steps, "steps": steps, "n_coordinates": int(mbs.systemData.ODE2Size()),
-            "newton_iterations": int(solver.it.newtonStepsCount), "jacobian_updates": int(solver.it.newtonJacobiCount),
-            "python_s": state["py"], "solver": solver, "mbs": mbs, "system_container": sc}
+    steps = max(state["k"], 1)  # converged steps
+    res = {"time": out_t, "uy": out, "kind": item.kind, "settings": settings, "wall_s": wall,
+           "ms_per_step": 1e3 * wall / steps, "steps": steps, "n_coordinates": int(mbs.systemData.ODE2Size()),
+           "newton_iterations": int(solver.it.newtonStepsCount), "jacobian_updates": int(solver.it.newtonJacobiCount),
+           "python_s": state["py"], "solver": solver, "mbs": mbs, "system_container": sc}
+    if vehicle_row is not None:
+        res["u"], res["acceleration"] = u, acc
+    return res
+
+
+def run_sprung_mass(reduced, *, lane: str, speed: float, mass: float, k: float, c: float = 0.0, duration: float,
+                    kind: str = "modal", dt: float, fixed: Sequence, points: Dict[str, float],
+                    spectral_radius: float = 0.9, rel_tol: float = 1e-8) -> dict:
+    """A sprung mass (Yang-Yau) crossing the deck item ``kind`` with rigid supports ``fixed``; returns
+    what :func:`run_moving_force` returns plus the vehicle's ``u`` and ``acceleration``."""
+    sc, mbs = new_system()
+    item = add_fe_deck(mbs, reduced, kind)
+    fix_interface(mbs, item, fixed)
+    veh = MovingSpringOnFEDeck(mbs, item, lane=lane, speed=speed, mass=mass, k=k, c=c)
+    return _run(sc, mbs, item, veh.place, duration=duration, dt=dt, lane=lane, points=points, load_scale=veh.W,
+                spectral_radius=spectral_radius, rel_tol=rel_tol, vehicle=(veh.vehicle, veh.vehicle_coordinate))
 
 
 def run_moving_force(reduced, *, kind: str, lane: str, speed: float, force: float, duration: float, dt: float,
@@ -499,54 +512,8 @@ def run_moving_force(reduced, *, kind: str, lane: str, speed: float, force: floa
     item = add_fe_deck(mbs, reduced, kind)
     fix_interface(mbs, item, fixed)
     mf = MovingForceOnFEDeck(mbs, item, lane=lane, speed=speed, force=force)
-    mbs.Assemble()
-    item.coord0 = int(mbs.systemData.GetNodeLTGODE2(item.node)[0])
-    n_steps = int(round(duration / dt))
-    h = duration / n_steps
-    rows = {name: reduced.lane_vector(lane, s) for name, s in points.items()}
-    out_t = np.zeros(n_steps + 1)
-    out = {name: np.zeros(n_steps + 1) for name in points}
-    sl = slice(item.coord0, item.coord0 + reduced.n_coordinates)
-    state = {"k": -1, "py": 0.0}  # Exudyn calls PostStep once for the initial state (t = 0)
-    clock = time.perf_counter
-
-    def pre(mbs_, t):
-        t0 = clock()
-        mf.place(mbs_, t)  # Exudyn passes the step's end time (measured), where the loads are evaluated
-        state["py"] += clock() - t0
-        return True
-
-    def post(mbs_, t):
-        t0 = clock()
-        state["k"] += 1
-        k = state["k"]
-        if 0 <= k <= n_steps:
-            q = mbs_.systemData.GetODE2Coordinates()[sl]
-            out_t[k] = t
-            for name, r in rows.items():
-                out[name][k] = r @ q
-        state["py"] += clock() - t0
-        return True
-
-    mbs.SetPreStepUserFunction(pre)
-    mbs.SetPostStepUserFunction(post)
-    settings = simulation_settings(end_time=duration, n_steps=n_steps, spectral_radius=spectral_radius,
-                                   rel_tol=rel_tol, abs_tol=1e-10 * max(abs(force), 1.0),
-                                   max_discontinuous_iterations=3)
-    settings.timeIntegration.adaptiveStep = False
-    solver = exu.MainSolverImplicitSecondOrder()
-    t0 = clock()
-    import contextlib
-    import io
-
-    with contextlib.redirect_stdout(io.StringIO()):
-        solver.SolveSystem(mbs, settings)
-    wall = clock() - t0
-    steps = max(state["k"], 1)  # converged steps
-    return {"time": out_t, "uy": out, "kind": kind, "settings": settings, "wall_s": wall, "ms_per_step": 1e3 * wall / steps,
-            "steps": steps, "n_coordinates": int(mbs.systemData.ODE2Size()),
-            "newton_iterations": int(solver.it.newtonStepsCount), "jacobian_updates": int(solver.it.newtonJacobiCount),
-            "python_s": state["py"], "solver": solver, "mbs": mbs, "system_container": sc}
+    return _run(sc, mbs, item, mf.place, duration=duration, dt=dt, lane=lane, points=points, load_scale=force,
+                spectral_radius=spectral_radius, rel_tol=rel_tol)
 
 
 def evaluation_costs(mbs, settings, repeat: int = 200) -> dict:

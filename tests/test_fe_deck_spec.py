@@ -180,3 +180,9 @@ def test_unparsable_matrix_file_names_the_line(tmp_path):
     _write_matrix(tmp_path / "k.mtx", K)
     with pytest.raises(SpecError, match=r"mass_matrix=.*m.mtx, line 5: '5 5'.*row column value"):
         read_abaqus(str(tmp_path / "g.inp"), str(tmp_path / "m.mtx"), str(tmp_path / "k.mtx"))
+
+
+def test_bearings_that_do_not_hold_the_deck():
+    # one bearing node: the girder can rotate about it (a zero-frequency fixed-interface mode)
+    with pytest.raises(SpecError, match=r"bearings=\['A1'\]: the bearing nodes do not hold the deck"):
+        reduce_deck(FEDeckSpec(**_fields(bearings={"A1": (0,)})))

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Tuple
 
 import numpy as np
@@ -58,12 +58,12 @@ class ReducedDeck:
     seconds : float              wall time of the reduction
     """
 
-    spec: FEDeckSpec
+    spec: FEDeckSpec = field(repr=False)
     method: str
-    psi: np.ndarray
-    M: np.ndarray
-    K: np.ndarray
-    C: np.ndarray
+    psi: np.ndarray = field(repr=False)
+    M: np.ndarray = field(repr=False)
+    K: np.ndarray = field(repr=False)
+    C: np.ndarray = field(repr=False)
     interface: Tuple[Tuple[str, int, str], ...]
     n_normal_modes: int
     normal_frequencies: np.ndarray
@@ -195,6 +195,11 @@ def reduce_deck(spec: FEDeckSpec) -> ReducedDeck:
                             "the bearing nodes do not hold the deck against rigid-body motion (fixed-interface "
                             "stiffness singular); add bearing nodes")
         lam, phi = _lowest_modes(Kii, M[idofs][:, idofs], spec.n_modes, spec.cutoff_frequency)
+        scale = abs(K.diagonal()).max() / abs(M.diagonal()).max()
+        if lam.size and lam[0] < 1e-8 * scale:  # a rigid-body mode with the interface held: not supported
+            raise SpecError("bearings", sorted(spec.bearings),
+                            f"the bearing nodes do not hold the deck against rigid-body motion (a fixed-interface "
+                            f"mode at {math.sqrt(max(lam[0], 0.0)) / (2 * math.pi):.3g} Hz); add bearing nodes")
         m = nb + phi.shape[1]
         psi = np.zeros((n, m))
         psi[bdofs, np.arange(nb)] = 1.0

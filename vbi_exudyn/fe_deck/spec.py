@@ -177,9 +177,9 @@ class FEDeckSpec:
         Deck name.
     """
 
-    nodes: object
-    mass_matrix: object
-    stiffness_matrix: object
+    nodes: object = field(repr=False)
+    mass_matrix: object = field(repr=False)
+    stiffness_matrix: object = field(repr=False)
     bearings: Mapping[str, Sequence[Union[int, Sequence[float]]]]
     lanes: Sequence[FELane] = ()
     n_modes: Optional[int] = None

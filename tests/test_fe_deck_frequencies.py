@@ -130,3 +130,19 @@ def test_sparse_eigen_path_matches_dense(monkeypatch, method, count):
     # modes' orthonormalisation); tolerance 1e-8 / 1e-6
     np.testing.assert_allclose(sparse.normal_frequencies, dense.normal_frequencies, rtol=1e-8, atol=1e-8)
     np.testing.assert_allclose(sparse.frequencies(SUPPORTS, n=8), dense.frequencies(SUPPORTS, n=8), rtol=1e-6)
+
+
+@pytest.mark.parametrize("cutoff, tol", [(10.0, 1e-2), (400.0, 1e-3)])
+def test_self_weight_deflection_vs_closed_form(cutoff, tol):
+    """Static midspan deflection under self weight, 5 m g L^4 / (384 EI), from the reduced deck's consistent
+    gravity vector; converges with the modes kept (the static constraint modes carry no span load)."""
+    red = reduce_deck(girder(cutoff_frequency=cutoff))
+    q = red.static_response(red.self_weight_vector(9.81), fixed=SUPPORTS)
+    w_mid = red.lane_vector("L1", L / 2) @ q
+    ref = -5 * M_BEAM * 9.81 * L**4 / (384 * EI)
+    # measured: 10 Hz cut-off (1st vertical + 1st lateral mode) +0.33 %, 50 Hz -0.077 %, 400 Hz (28 modes)
+    # -0.050 % = 0.8 (le / L)^2, the fixed-end moments a lumped (nodal-force) gravity load leaves out with
+    # 40 elements; tolerance 1 % / 0.1 %
+    assert w_mid == pytest.approx(ref, rel=tol)
+    assert np.sum(red.self_weight_vector(9.81)[[red.interface_index("A1", "y"), red.interface_index("A2", "y")]]) \
+        == pytest.approx(-M_BEAM * L * 9.81, rel=1e-9)  # the static modes carry the whole weight to the bearings

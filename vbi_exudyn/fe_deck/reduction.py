@@ -103,6 +103,22 @@ class ReducedDeck:
         """Row of ``psi`` of one node coordinate (its displacement is ``node_vector @ q``)."""
         return self.psi[3 * int(node) + AXES.index(axis)]
 
+    def self_weight_vector(self, g: float = 9.81) -> np.ndarray:
+        """Reduced load vector (m,) of the deck's own weight, ``-g psi^T M e_y`` (e_y: 1 on every y
+        coordinate), the consistent reduced gravity load (for the modal item's constant force)."""
+        ey = np.zeros(self.spec.n_coordinates)
+        ey[1::3] = 1.0
+        return -float(g) * (np.asarray(self.psi).T @ (self.spec.mass_matrix @ ey))
+
+    def static_response(self, load: np.ndarray, fixed=()) -> np.ndarray:
+        """Reduced coordinates q (m,) of the static response ``K q = load`` with interface coordinates
+        ``fixed`` held at zero."""
+        drop = {self.interface_index(*f) for f in fixed}
+        keep = [k for k in range(self.n_coordinates) if k not in drop]
+        q = np.zeros(self.n_coordinates)
+        q[keep] = np.linalg.solve(self.K[np.ix_(keep, keep)], np.asarray(load, dtype=float)[keep])
+        return q
+
     def frequencies(self, fixed=(), n: int = None) -> np.ndarray:
         """Natural frequencies [Hz] of the reduced deck with the interface coordinates ``fixed``
         (sequence of (bearing, axis) or (bearing, axis, node)) held at zero."""

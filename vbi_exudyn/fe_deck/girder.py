@@ -4,12 +4,15 @@
 linear axial bar; Przemieniecki 1968, ch. 5) with lumped translational mass ``m le`` per node and
 condenses the nodal rotations statically (Guyan 1965). The rotations carry no mass, so the condensation
 is exact for this discrete model: the condensed model has the beam's exact static flexibility at the
-nodes and the lumped-mass discretisation error in frequency (measured -0.05 % on f1, -0.2 % on f3 with
-40 elements, decreasing as 1/n^2).
+nodes and only the lumped-mass discretisation error in frequency (measured -2.6e-8 on f1, -2.2e-6 on f3
+with 40 elements, tests/test_fe_deck_frequencies.py).
 
 Limits: no torsion (a line of nodes with 3 translations has no rotation about its axis: torsion needs a
 beam-like shell or solid mesh), no shear deformation, no rotary inertia; the condensed stiffness is dense
-(every node couples to every other), fine for the few hundred nodes of a girder line.
+(every node couples to every other), fine for the few hundred nodes of a girder line. Loads on the node
+line (a moving wheel between two nodes, the lumped self weight) are nodal forces without the element's
+fixed-end moments: an O((le/L)^2) error (measured -0.11 % / -0.018 % on Frýba's midspan peak at 100 km/h
+with 40 / 80 elements, -0.05 % on the self-weight deflection with 40), so use ~80 elements for 0.02 %.
 """
 from __future__ import annotations
 

@@ -6,13 +6,15 @@ here; :meth:`StepHooks.install` installs one dispatcher per kind.
 
 Conventions
 -----------
-* ``pre_step(mbs, t)``: called before each step; ``t`` is the step's start time.
-  Return value ignored.
+* ``pre_step(mbs, t)``: called before each step; ``t`` is the step's *end* time (the time
+  the step solves for: Exudyn 1.13 passes t + h; measured, a moving load placed one step later
+  deviated 0.6 % from Frýba). Return value ignored.
 * ``post_newton(mbs, t) -> float``: called after Newton converged; return 0.0
   when the discontinuous state (contact, stick/slip) is unchanged, or a value
   > 1 (``DISCONTINUOUS_REPEAT``) to make the solver repeat the step with the
   switched state.
-* ``post_step(mbs, t)``: called once per *converged* step; commit hysteretic
+* ``post_step(mbs, t)``: called once per *converged* step (and once at t = 0 before the first
+  step, by Exudyn's solver initialisation); commit hysteretic
   state and record channels here, never inside Newton iterations.  A hook that
   finds the model outside its range (a bearing off its seat) calls
   :meth:`StepHooks.request_stop`: the remaining hooks of the step still run (so

@@ -43,10 +43,15 @@ independent checks of every term: ``tests/test_energy_balance.py``.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Callable, Optional, Tuple
+
 import numpy as np
 
 from . import shape
 from ._exu import exu
+
+_OV = exu.OutputVariableType
 
 TERMS = ("kinetic", "gravity", "strain_deck", "strain_piers", "hinges", "bearings", "friction", "tyres",
          "suspensions", "damping")
@@ -141,26 +146,90 @@ def system_mass_matrix(mbs):
     return np.array(solver.GetSystemMassMatrix())[:n, :n]
 
 
+
+class BeamSet:
+    """Strain work and damping power of a set of 3D ``ObjectANCFBeam`` elements.
+
+    Exudyn's ANCFBeam (shear-deformable, with cross-section deformation penalties) has no
+    strain-energy output, so its internal forces are evaluated by Exudyn itself: a shadow system
+    holds copies of the elements (and nothing else); ``ComputeODE2RHS`` there gives the elastic
+    force f_el(q) (velocities zero) and the damping force f(q, q_t) - f_el(q). The strain term is
+    the work ∫ -f_el · dq (trapezoidal per step, path-independent: the element is hyperelastic,
+    measured 2e-8 between two paths), the damping term the power -f_d · q_t."""
+
+    def __init__(self, mbs, elements):
+        from ._exu import eii, new_system
+
+        self._sc, self.sh = new_system()  # keep the container alive
+        sd = mbs.systemData
+        nodes, idx = {}, []
+        for e in elements:
+            o = dict(mbs.GetObject(e))
+            new = []
+            for nd in o["nodeNumbers"]:
+                if nd not in nodes:
+                    ref = list(mbs.GetNodeParameter(nd, "referenceCoordinates"))
+                    nodes[nd] = int(self.sh.AddNode({"nodeType": mbs.GetNode(nd)["nodeType"], "referenceCoordinates": ref}))
+                    idx.append((nodes[nd], list(sd.GetNodeLTGODE2(nd))))
+                new.append(nodes[nd])
+            kw = {k: o[k] for k in ("length", "sectionData", "crossSectionPenaltyFactor", "crossSectionDamping") if k in o}
+            self.sh.AddObject(eii.ObjectANCFBeam(nodeNumbers=new, visualization=eii.VObjectANCFBeam(show=False), **kw))
+        self.sh.Assemble()
+        ssd = self.sh.systemData
+        self.n = ssd.ODE2Size()
+        self.idx = np.zeros(self.n, dtype=int)  # main-system index of every shadow coordinate
+        for shn, g in idx:
+            self.idx[list(ssd.GetNodeLTGODE2(shn))] = g
+        self.solver = exu.MainSolverStatic()
+        s = exu.SimulationSettings()
+        s.solution.file.write = False
+        s.solution.sensors.active = False
+        s.linearSolver.solverType = exu.LinearSolverType.EXUdense
+        s.staticSolver.verboseMode = 0
+        self.solver.InitializeSolver(self.sh, s)
+        self._zero = [0.0] * self.n
+
+    def _rhs(self, q, v) -> np.ndarray:
+        ssd = self.sh.systemData
+        ssd.SetODE2Coordinates(q)
+        ssd.SetODE2Coordinates_t(v)
+        self.solver.ComputeODE2RHS(self.sh)
+        return np.array(self.solver.GetSystemResidual())[:self.n]
+
+    def evaluate(self, q_ext, v_ext):
+        """(coordinates, elastic force f_el = -RHS_el, damping power [W]) at the state (q, v)."""
+        q, v = q_ext[self.idx], v_ext[self.idx]
+        ql = q.tolist()
+        f_el = -self._rhs(ql, self._zero)
+        f_d = -self._rhs(ql, v.tolist()) - f_el
+        return q, f_el, float(f_d @ v)
+
+
 class _Gravity:
-    """Gravity potential V(q): linear part -f_g · q plus rigid bodies with an offset centre of mass."""
+    """Gravity potential V(q): linear part -f_g · q plus rigid bodies with an offset centre of mass
+    (planar: exact in the angle; spatial: the centre of mass position read from Exudyn)."""
 
     def __init__(self, mbs, n: int, exclude_loads):
         sd = mbs.systemData
+        self.mbs = mbs
         self.f = np.zeros(n + 1)
         self.rb = []  # (rotation index, reference angle, centre of mass in the body, m g vector)
+        self.rb3 = []  # spatial rigid bodies: (body, centre of mass in the body, m g vector)
         for i in range(sd.NumberOfLoads()):
             if i in exclude_loads:
                 continue
             ld = mbs.GetLoad(i)
             mk = mbs.GetMarker(ld["markerNumber"])
-            g = np.asarray(ld["loadVector"], dtype=float)[:2]
+            g3 = np.asarray(ld["loadVector"], dtype=float)
+            g = g3[:2]
             if ld["loadType"] == "ForceVector":
                 if mk["markerType"] != "NodePosition":
                     raise NotImplementedError(f"energy: constant load on a {mk['markerType']} marker")
                 ltg = list(sd.GetNodeLTGODE2(mk["nodeNumber"]))
+                npos = 2 if "2D" in mbs.GetNode(mk["nodeNumber"])["nodeType"] else 3
                 if ltg:
-                    self.f[ltg[0]] += g[0]
-                    self.f[ltg[1]] += g[1]
+                    for c in range(npos):
+                        self.f[ltg[c]] += g3[c]
             elif ld["loadType"] == "MassProportional":
                 o = mbs.GetObject(mk["bodyNumber"])
                 if o["objectType"] == "ANCFCable2D":
@@ -180,6 +249,12 @@ class _Gravity:
                     if o["objectType"] == "RigidBody2D" and np.any(com != 0):
                         th0 = mbs.GetNodeParameter(o["nodeNumber"], "referenceCoordinates")[2]
                         self.rb.append((ltg[2], th0, com, m * g))
+                elif o["objectType"] == "RigidBody":
+                    self.rb3.append((int(mk["bodyNumber"]), [float(c) for c in o["centerOfMass"]], o["mass"] * g3))
+                elif o["objectType"] == "MassPoint":
+                    ltg = list(sd.GetNodeLTGODE2(o["nodeNumber"]))
+                    for c in range(3):
+                        self.f[ltg[c]] += o["mass"] * g3[c]
                 else:
                     raise NotImplementedError(f"energy: mass-proportional load on {o['objectType']}")
             else:
@@ -192,31 +267,107 @@ class _Gravity:
             th = th0 + q_ext[ith]
             c, s = np.cos(th), np.sin(th)
             V -= mg[0] * (cx * c - cy * s) + mg[1] * (cx * s + cy * c)
+        for body, com, mg in self.rb3:  # the current state (the account samples converged states only)
+            V -= float(mg @ np.asarray(self.mbs.GetObjectOutputBody(body, _OV.Position, localPosition=com)))
         return V
 
 
-class EnergyAccount:
-    """Cumulative energy terms of one run; install :meth:`post_step` after all committing hooks."""
+# ---------------------------------------------------------------------------- items
+@dataclass
+class Item:
+    """One energy item of a built model, evaluated once per converged step.
 
-    def __init__(self, model):
+    ``sample(ctx)`` reads the item's state (``ctx``: ``t``, ``q``, ``v`` (extended with a 0),
+    ``ae`` and a per-sample ``cache``). A *stored* item (``fold`` None) contributes its sample
+    minus the first sample; an *accumulated* item folds every step into its running total with
+    ``fold(total, cur, prev, ctx, ctx_prev)``. ``term`` is the channel it adds to; ``objects``
+    the Exudyn objects it accounts for (the spatial completeness check)."""
+
+    name: str
+    term: str
+    sample: Callable
+    fold: Optional[Callable] = None
+    objects: Tuple[int, ...] = ()
+
+
+def _fold_work(acc, cur, prev, c, p):
+    """1/2 (F_k + F_k+1) · (u_k+1 - u_k), with the sample (u, F)."""
+    return acc + 0.5 * float((cur[1] + prev[1]) @ (cur[0] - prev[0]))
+
+
+def _fold_power(acc, cur, prev, c, p):
+    return acc + 0.5 * (cur + prev) * (c["t"] - p["t"])
+
+
+def stored(name, term, fn, objects=()) -> Item:
+    """Stored energy E(state): the term gets E - E(first sample)."""
+    return Item(name, term, fn, None, tuple(int(o) for o in objects))
+
+
+def work(name, term, fn, objects=()) -> Item:
+    """Work ∫ F · du absorbed by the item, ``fn(ctx) -> (u, F)`` (arrays), trapezoidal per step."""
+    return Item(name, term, fn, _fold_work, tuple(int(o) for o in objects))
+
+
+def power(name, term, fn, objects=()) -> Item:
+    """∫ P dt, ``fn(ctx) -> P`` [W], trapezoidal per step."""
+    return Item(name, term, fn, _fold_power, tuple(int(o) for o in objects))
+
+
+def connector_work(mbs, name, term, objects, comps=None) -> Item:
+    """Work ∫ F · d(p1 - p0) of Exudyn connectors with fixed markers (spring-dampers, bearings,
+    user-function springs read after their state commit): ``Force`` and ``Displacement`` outputs,
+    optionally only the components ``comps`` of a Cartesian connector."""
+    objs = [int(o) for o in objects]
+    sel = None if comps is None else list(comps)
+
+    def sample(ctx):
+        f = [np.atleast_1d(mbs.GetObjectOutput(o, _OV.Force)) for o in objs]
+        u = [np.atleast_1d(mbs.GetObjectOutput(o, _OV.Displacement)) for o in objs]
+        if sel is not None:
+            f, u = [x[sel] for x in f], [x[sel] for x in u]
+        return np.concatenate(u) if u else np.zeros(0), np.concatenate(f) if f else np.zeros(0)
+
+    return work(name, term, sample, objs)
+
+
+def hinge_work(hs) -> Item:
+    """∫ M dθ of the hinges of a :class:`~vbi_exudyn.engine.hinge.HingeSet` (committed rotation
+    and moment: elastic stored + hysteretic dissipated), planar and spatial."""
+    def sample(ctx):
+        th = np.zeros(len(hs.names))
+        M = np.zeros(len(hs.names))
+        for g in hs._groups:
+            th[g.idx] = g.state["theta"]
+            M[g.idx] = g.state["moment"]
+        return th, M
+
+    return work("hinges", "hinges", sample, hs._objects)
+
+
+# ---------------------------------------------------------------------------- the account
+class EnergyAccount:
+    """Cumulative energy terms of one run; install :meth:`post_step` after all committing hooks.
+
+    What is generic lives here: kinetic energy (constant Exudyn mass matrix; rigid bodies exact:
+    planar in the angle, spatial from Exudyn's ``KineticEnergy`` output), gravity potential, the
+    trapezoidal bookkeeping and the channels. What a built model has (coordinate layout, deck and
+    pier elements, hinges, bearings, tyres, dampers, ground drivers, moving loads) comes as a list
+    of :class:`Item` from ``layout`` (:func:`planar_layout` by default, :func:`spatial_layout`)."""
+
+    def __init__(self, model, layout=None):
+        items, exclude = (layout or planar_layout)(model)
         mbs = model._mbs
         sd = mbs.systemData
         n = model.n_coordinates
         self.n = n
         ltg = sd.GetNodeLTGODE2
         self.mbs = mbs
-        sub = model._sub
-        cs = model._contacts
-        self.cs = cs
-        self.mon = model._monitor
-        self.hinges = sub.hinges
-        self.forces = model._forces
-        self.deck = model._deck
         self.q_ext = model._hooks.q_ext
-        self.rayleigh = model._damping  # mass-proportional dashpots of a DampingSpec, or None
         # mass matrix; rigid bodies whose centre of mass is off the node have M(theta): exact instead
         M = system_mass_matrix(mbs)
         self.rigid = []
+        self.rigid3 = []
         for i in range(sd.NumberOfObjects()):
             o = mbs.GetObject(i)
             if o["objectType"] == "RigidBody2D" and np.any(np.asarray(o["centerOfMass"])[:2] != 0):
@@ -227,60 +378,24 @@ class EnergyAccount:
                 M[:, g] = 0.0
                 com = np.asarray(o["centerOfMass"], dtype=float)[:2]
                 self.rigid.append((np.array(g), th0, com, o["mass"], o["inertia"]))
+            elif o["objectType"] == "RigidBody":  # M(rotation parameters): Exudyn's kinetic energy
+                g = list(ltg(o["nodeNumber"]))
+                M[g, :] = 0.0
+                M[:, g] = 0.0
+                self.rigid3.append(i)
         from scipy.sparse import csr_matrix
 
         self.M = csr_matrix(M)
-        # gravity: every constant load except the explicit contact loads and moving forces
-        excl = set()
-        if cs is not None:
-            excl.update(int(x) for x in cs.vehicle_load if x >= 0)
-            for table in cs.conn:
-                excl.update(int(v[2]) for v in table.values() if v[2] >= 0)
-        if self.forces is not None:
-            for tab in self.forces.table:
-                excl.update(int(v[1]) for v in tab.values())
-        self.gravity = _Gravity(mbs, n, excl)
-        # ANCF elements: deck and piers
-        pier_els = [e for p in sub.piers if p.spec.kind == "flexible" for e in p.elements]
-        self.cables = Cable2DSet(mbs, list(self.deck.elements) + pier_els, n)  # one batched evaluation
-        self.n_deck_el = len(self.deck.elements)
-        # ground drivers: dynamic multiplier lambda, force on the ground coordinate -lambda
-        gq, gae = [], []
-        for g in sub.grounds.values():
-            if g.drive_x >= 0:
-                c = list(ltg(g.node))
-                for k, obj in enumerate((g.drive_x, g.drive_y)):
-                    gq.append(c[k])
-                    gae.append(int(sd.GetObjectLTGAE(obj)[0]))
-        self.g_q = np.array(gq, dtype=int)
-        self.g_ae = np.array(gae, dtype=int)
-        # bearings (monitor arrays); friction separately
-        mon = self.mon
-        self.b_spring_x = ~mon.h_con
-        if mon.friction:
-            self.b_spring_x[mon.friction] = False  # friction bearing: own term (its stopper stays in bearings)
-        # suspensions: axles with an unsprung mass
-        sus = []
-        for bv in model._vehicles:
-            gb = list(ltg(bv.body_node))
-            for ia, ba in enumerate(bv.axles):
-                if ba.wheel_node < 0:
-                    continue
-                a = bv.placement.vehicle.axles[ia]
-                gw = list(ltg(ba.wheel_node))
-                lever = bv.placement.direction * a.x if bv.rigid else 0.0
-                sus.append((gw[1], gb[1], gb[2] if bv.rigid else n, lever, a.k_suspension, a.c_suspension))
-        s = np.array(sus, dtype=float).reshape(-1, 6)
-        self.s_w, self.s_b, self.s_th = s[:, 0].astype(int), s[:, 1].astype(int), s[:, 2].astype(int)
-        self.s_lever, self.s_k, self.s_c = s[:, 3], s[:, 4], s[:, 5]
+        self.gravity = _Gravity(mbs, n, exclude)
+        self.items = [stored("kinetic", "kinetic", lambda c: self._kinetic(c["q"], c["v"])),
+                      stored("gravity", "gravity", lambda c: self.gravity.potential(c["q"]))] + list(items)
         self.time = []
         self.rows = []
         self.prev = None
+        self.first = None
+        self.acc = [0.0] * len(self.items)
         self.E = dict.fromkeys(CHANNELS, 0.0)
-        self.tyre_sliding = 0.0  # parts of ``tyres`` reported in meta
-        self.tyre_damping = 0.0
 
-    # ------------------------------------------------------------------ per-sample quantities
     def _kinetic(self, q, v) -> float:
         T = 0.5 * float(v[:self.n] @ (self.M @ v[:self.n]))
         for g, th0, (cx, cy), m, J in self.rigid:
@@ -290,89 +405,9 @@ class EnergyAccount:
             # velocity of the centre of mass: v + w x R c; J is about the node
             vcx, vcy = vx - w * (cx * s + cy * c), vy + w * (cx * c - cy * s)
             T += 0.5 * m * (vx * vx + vy * vy) + m * (vx * (vcx - vx) + vy * (vcy - vy)) + 0.5 * J * w * w
+        for b in self.rigid3:
+            T += float(self.mbs.GetObjectOutputBody(b, _OV.KineticEnergy, localPosition=[0.0, 0.0, 0.0]))
         return T
-
-    def _bearings(self, q, v):
-        mon = self.mon
-        u, ud = q[mon.ix_d] - q[mon.ix_s], v[mon.ix_d] - v[mon.ix_s]
-        uy, uyd = q[mon.iy_d] - q[mon.iy_s], v[mon.iy_d] - v[mon.iy_s]
-        fx = np.where(self.b_spring_x, mon.kx * u + mon.cx * ud, 0.0)
-        fx = fx + np.sign(u) * mon.k_stop * np.maximum(np.abs(u) - mon.gap, 0.0)
-        fy = np.where(mon.v_con, 0.0, mon.ky * uy + mon.cy * uyd)
-        ff = np.zeros(0)
-        if mon.friction:
-            ff = mon.k_stick * (u[mon.friction] - np.array(mon.slip))
-        return np.concatenate([u, uy]), np.concatenate([fx, fy]), u[mon.friction] if mon.friction else ff, ff
-
-    def _hinge_state(self):
-        hs = self.hinges
-        if hs is None:
-            return np.zeros(0), np.zeros(0)
-        th = np.zeros(len(hs.names))
-        M = np.zeros(len(hs.names))
-        for g in hs._groups:
-            th[g.idx] = g.state["theta"]
-            M[g.idx] = g.state["moment"]
-        return th, M
-
-    def _suspensions(self, q, v):
-        th = q[self.s_th]
-        d = q[self.s_w] - q[self.s_b] - self.s_lever * np.sin(th)
-        dd = v[self.s_w] - v[self.s_b] - self.s_lever * np.cos(th) * v[self.s_th]
-        return d, self.s_k * d + self.s_c * dd
-
-    def _tyres(self, q, v):
-        """Connector force f (x, y), stored energy and damper power of every tyre (the ContactSet's
-        force laws, written out once here with the full stretch rates: material plus convective)."""
-        cs = self.cs
-        on = cs.in_contact
-        th = q[cs.th_idx]
-        wth = v[cs.th_idx]
-        c, s = np.cos(th), np.sin(th)
-        road = cs.location < 0
-        S = cs.S
-        # vertical: compression, relative material velocity and the convective slope term
-        yd = (S * q[cs.idx_y]).sum(1)
-        vyd = (S * v[cs.idx_y]).sum(1)
-        comp = cs.h + cs.r - (cs.vy_ref + q[cs.vy_idx] + cs.lever * s - yd)
-        vrel_y = v[cs.vy_idx] + cs.lever * c * wth - vyd
-        fy = -(cs.ky * comp - cs.cy * vrel_y - cs.extra[:, 1])
-        rate_y = vrel_y - cs.vx * ((cs.dS * q[cs.idx_y]).sum(1) + cs.r_slope)
-        # longitudinal: stretch against the anchor on the road or the deck
-        xv = cs.vx_ref + q[cs.vx_idx] + cs.lever * (c - 1.0)
-        xd = np.where(road, q[cs.idx_x[:, 0]], cs.x + (S * q[cs.idx_x]).sum(1))
-        dx = xv - xd - (np.where(road, cs.x, 0.0) + cs.gap_offset + cs.slip)
-        vrel_x = v[cs.vx_idx] - cs.lever * s * wth - (S * v[cs.idx_x]).sum(1)
-        fx = cs.kx * dx + cs.cx * vrel_x + cs.extra[:, 0]
-        rate_x = vrel_x - cs.vx
-        stored = np.where(on, 0.5 * cs.ky * comp**2 + 0.5 * cs.kx * dx**2, 0.0)
-        power = np.where(on, cs.cy * rate_y**2 + cs.cx * rate_x**2, 0.0)
-        f = np.where(on[:, None], np.stack([fx, fy], axis=1), 0.0)
-        return f, float(stored.sum()), float(power.sum())
-
-    def _anchor(self, q, snap):
-        """Anchor position plus spring offset (without slip) of every tyre for a saved location."""
-        S, idx_x, idx_y, x, road, gap, r = snap
-        ax = np.where(road, q[idx_x[:, 0]] + x, x + np.einsum("ij,ij->i", S, q[idx_x])) + gap
-        ay = np.where(road, q[idx_y[:, 0]], np.einsum("ij,ij->i", S, q[idx_y])) + r
-        return np.stack([ax, ay], axis=1)
-
-    def _tyre_snapshot(self):
-        cs = self.cs
-        return (cs.S.copy(), cs.idx_x.copy(), cs.idx_y.copy(), cs.x.copy(), cs.location < 0, cs.gap_offset.copy(),
-                cs.r.copy())
-
-    def _load_state(self):
-        """(coordinate indices (k, 4), weights (k, 4), force) of the moving forces on the deck now."""
-        fs = self.forces
-        x = fs.x
-        F = np.array([float(f.force) for f in fs.forces])
-        on = (x >= 0.0) & (x <= fs.L)
-        e, xi = self.deck.locate(x)
-        S, _ = self.deck.hermite(e, xi)
-        base = self.deck.coord_index
-        idx = np.stack([base[e] + 1, base[e] + 3, base[e + 1] + 1, base[e + 1] + 3], axis=1)
-        return idx, np.where(on[:, None], S, 0.0) * (-F)[:, None]
 
     # ------------------------------------------------------------------ hook
     def post_step(self, mbs, t):
@@ -381,27 +416,9 @@ class EnergyAccount:
         sd = self.mbs.systemData
         q = self.q_ext(mbs).copy()  # kept as the next step's start state: never share the buffer
         v = np.append(sd.GetODE2Coordinates_t(), 0.0)
-        ae = np.asarray(sd.GetAECoordinates())
-        cur = {"t": float(t), "q": q, "v": v}
-        cur["T"] = self._kinetic(q, v)
-        cur["V"] = self.gravity.potential(q)
-        U, P = self.cables.per_element(q, v)
-        nd = self.n_deck_el
-        cur["Ud"], cur["Up"] = float(U[:nd].sum()), float(U[nd:].sum())
-        cur["Pd"], cur["Pp"] = float(P[:nd].sum()), float(P[nd:].sum())
-        if self.rayleigh is not None:
-            cur["Pp"] += self.rayleigh.power(v)
-        cur["lam"] = ae[self.g_ae] if len(self.g_ae) else np.zeros(0)
-        cur["ub"], cur["fb"], cur["uf"], cur["ff"] = self._bearings(q, v)
-        cur["th"], cur["M"] = self._hinge_state()
-        cur["Wh"] = float(self.mon.hysteretic_state()[1].sum()) if self.mon.hysteretic else 0.0
-        cur["ds"], cur["fs"] = self._suspensions(q, v)
-        if self.cs is not None:
-            cur["ft"], cur["Et"], cur["Pt"] = self._tyres(q, v)
-            cur["snap"] = self._tyre_snapshot()
-            cur["slip"] = self.cs.slip.copy()
-        if self.forces is not None:
-            cur["lidx"], cur["lS"] = self._load_state()
+        ctx = {"t": float(t), "q": q, "v": v, "ae": np.asarray(sd.GetAECoordinates()), "cache": {}}
+        vals = [it.sample(ctx) for it in self.items]
+        cur = {"ctx": ctx, "vals": vals}
         p = self.prev
         E = self.E
         if p is None:
@@ -409,36 +426,25 @@ class EnergyAccount:
             # solver's, stored as initial values, have the opposite one): no flip (measured)
             self.first = cur
         else:
-            f0 = self.first
-            dt = cur["t"] - p["t"]
-            dq = q - p["q"]
-            E["kinetic"] = cur["T"] - f0["T"]
-            E["gravity"] = cur["V"] - f0["V"]
-            E["strain_deck"] = cur["Ud"] - f0["Ud"]
-            E["strain_piers"] = cur["Up"] - f0["Up"]
-            E["damping"] += 0.5 * (cur["Pd"] + p["Pd"] + cur["Pp"] + p["Pp"]) * dt
-            if len(self.g_q):
-                E["input_ground"] -= 0.5 * float((cur["lam"] + p["lam"]) @ dq[self.g_q])
-            E["bearings"] += 0.5 * float((cur["fb"] + p["fb"]) @ (cur["ub"] - p["ub"]))
-            E["bearings"] += cur["Wh"] - p["Wh"]  # = 1/2 (F_k + F_k+1)(u_k+1 - u_k) of every LRB / HDR law
-            E["friction"] += 0.5 * float((cur["ff"] + p["ff"]) @ (cur["uf"] - p["uf"]))
-            E["hinges"] += 0.5 * float((cur["M"] + p["M"]) @ (cur["th"] - p["th"]))
-            E["suspensions"] += 0.5 * float((cur["fs"] + p["fs"]) @ (cur["ds"] - p["ds"]))
-            if self.cs is not None:
-                qm = 0.5 * (q + p["q"])
-                dA = self._anchor(qm, cur["snap"]) - self._anchor(qm, p["snap"])
-                E["input_travel"] -= 0.5 * float(np.sum((cur["ft"] + p["ft"]) * dA))
-                self.tyre_sliding += float(cur["ft"][:, 0] @ (cur["slip"] - p["slip"]))
-                self.tyre_damping += 0.5 * (cur["Pt"] + p["Pt"]) * dt
-                E["tyres"] = cur["Et"] - f0["Et"] + self.tyre_damping + self.tyre_sliding
-            if self.forces is not None:
-                w = 0.5 * (np.sum(cur["lS"] * dq[cur["lidx"]]) + np.sum(p["lS"] * dq[p["lidx"]]))
-                E["input_loads"] += float(w)
+            tot = {}
+            for k, it in enumerate(self.items):
+                if it.fold is None:
+                    val = vals[k] - self.first["vals"][k]
+                else:
+                    self.acc[k] = it.fold(self.acc[k], vals[k], p["vals"][k], ctx, p["ctx"])
+                    val = self.acc[k]
+                tot[it.term] = val if it.term not in tot else tot[it.term] + val
+            E.update(tot)
             E["input"] = E["input_ground"] + E["input_loads"] + E["input_travel"]
             E["balance_error"] = E["input"] - sum(E[k] for k in TERMS)
+        ctx.pop("cache")
         self.prev = cur
         self.time.append(float(t))
         self.rows.append([E[k] for k in CHANNELS])
+
+    def total(self, name: str) -> float:
+        """Running total of the accumulated item ``name`` (0 if the model has none)."""
+        return sum(a for a, it in zip(self.acc, self.items) if it.name == name and it.fold is not None)
 
     # ------------------------------------------------------------------ results
     def add_channels(self, t_arr, ch: dict, units: dict, meta: dict, dt: float) -> None:
@@ -457,6 +463,285 @@ class EnergyAccount:
         final["max_abs_balance_error"] = err
         final["max_input"] = peak
         final["max_error_over_max_input"] = err / peak if peak > 0 else 0.0
-        final["tyre_sliding"] = self.tyre_sliding
-        final["tyre_damping"] = self.tyre_damping
+        final["tyre_sliding"] = self.total("tyre_sliding")
+        final["tyre_damping"] = self.total("tyre_damping")
         meta["energy"] = final
+
+
+# ---------------------------------------------------------------------------- planar layout
+def planar_layout(model):
+    """Items of a planar built model (engine/model.py): Cable2D deck and piers, Rayleigh dashpots,
+    ground drivers, pier hinges, bearings (spring / elastomeric / stopper / LRB-HDR laws), friction
+    bearings, suspensions, tyres with their travel and moving forces. Returns (items, loads that
+    are no gravity)."""
+    mbs = model._mbs
+    sd = mbs.systemData
+    n = model.n_coordinates
+    ltg = sd.GetNodeLTGODE2
+    sub, cs, mon, forces, deck = model._sub, model._contacts, model._monitor, model._forces, model._deck
+    rayleigh = model._damping  # mass-proportional dashpots of a DampingSpec, or None
+    items = []
+    excl = set()
+    if cs is not None:
+        excl.update(int(x) for x in cs.vehicle_load if x >= 0)
+        for table in cs.conn:
+            excl.update(int(v[2]) for v in table.values() if v[2] >= 0)
+    if forces is not None:
+        for tab in forces.table:
+            excl.update(int(v[1]) for v in tab.values())
+    # ANCF elements: deck and piers, one batched evaluation per sample
+    pier_els = [e for p in sub.piers if p.spec.kind == "flexible" for e in p.elements]
+    cables = Cable2DSet(mbs, list(deck.elements) + pier_els, n)
+    nd = len(deck.elements)
+
+    def cable(ctx):
+        c = ctx["cache"]
+        if "cable" not in c:
+            U, P = cables.per_element(ctx["q"], ctx["v"])
+            Pp = float(P[nd:].sum())
+            if rayleigh is not None:
+                Pp += rayleigh.power(ctx["v"])
+            c["cable"] = (float(U[:nd].sum()), float(U[nd:].sum()), float(P[:nd].sum()), Pp)
+        return c["cable"]
+
+    items += [stored("strain_deck", "strain_deck", lambda c: cable(c)[0]),
+              stored("strain_piers", "strain_piers", lambda c: cable(c)[1]),
+              Item("damping", "damping", lambda c: cable(c)[2:],
+                   lambda a, cur, prev, c, p: a + 0.5 * (cur[0] + prev[0] + cur[1] + prev[1]) * (c["t"] - p["t"]))]
+    # ground drivers: dynamic multiplier lambda, force on the ground coordinate -lambda
+    gq, gae = [], []
+    for g in sub.grounds.values():
+        if g.drive_x >= 0:
+            c = list(ltg(g.node))
+            for k, obj in enumerate((g.drive_x, g.drive_y)):
+                gq.append(c[k])
+                gae.append(int(sd.GetObjectLTGAE(obj)[0]))
+    g_q, g_ae = np.array(gq, dtype=int), np.array(gae, dtype=int)
+    if len(g_q):
+        items.append(work("input_ground", "input_ground", lambda c: (c["q"][g_q], -c["ae"][g_ae])))
+    # bearings (monitor arrays); friction separately (its stopper stays in bearings)
+    b_spring_x = ~mon.h_con
+    if mon.friction:
+        b_spring_x[mon.friction] = False
+
+    def bearings(ctx):
+        c = ctx["cache"]
+        if "bearings" not in c:
+            q, v = ctx["q"], ctx["v"]
+            u, ud = q[mon.ix_d] - q[mon.ix_s], v[mon.ix_d] - v[mon.ix_s]
+            uy, uyd = q[mon.iy_d] - q[mon.iy_s], v[mon.iy_d] - v[mon.iy_s]
+            fx = np.where(b_spring_x, mon.kx * u + mon.cx * ud, 0.0)
+            fx = fx + np.sign(u) * mon.k_stop * np.maximum(np.abs(u) - mon.gap, 0.0)
+            fy = np.where(mon.v_con, 0.0, mon.ky * uy + mon.cy * uyd)
+            ff = np.zeros(0)
+            if mon.friction:
+                ff = mon.k_stick * (u[mon.friction] - np.array(mon.slip))
+            Wh = float(mon.hysteretic_state()[1].sum()) if mon.hysteretic else 0.0
+            c["bearings"] = (np.concatenate([u, uy]), np.concatenate([fx, fy]), Wh,
+                             u[mon.friction] if mon.friction else ff, ff)
+        return c["bearings"]
+
+    def fold_bearings(a, cur, prev, c, p):
+        a = a + 0.5 * float((cur[1] + prev[1]) @ (cur[0] - prev[0]))
+        return a + (cur[2] - prev[2])  # = 1/2 (F_k + F_k+1)(u_k+1 - u_k) of every LRB / HDR law
+
+    items += [Item("bearings", "bearings", bearings, fold_bearings),
+              work("friction", "friction", lambda c: bearings(c)[3:])]
+    if sub.hinges is not None:
+        items.append(hinge_work(sub.hinges))
+    # suspensions: axles with an unsprung mass
+    sus = []
+    for bv in model._vehicles:
+        gb = list(ltg(bv.body_node))
+        for ia, ba in enumerate(bv.axles):
+            if ba.wheel_node < 0:
+                continue
+            a = bv.placement.vehicle.axles[ia]
+            gw = list(ltg(ba.wheel_node))
+            lever = bv.placement.direction * a.x if bv.rigid else 0.0
+            sus.append((gw[1], gb[1], gb[2] if bv.rigid else n, lever, a.k_suspension, a.c_suspension))
+    s = np.array(sus, dtype=float).reshape(-1, 6)
+    s_w, s_b, s_th = s[:, 0].astype(int), s[:, 1].astype(int), s[:, 2].astype(int)
+    s_lever, s_k, s_c = s[:, 3], s[:, 4], s[:, 5]
+
+    def suspensions(ctx):
+        q, v = ctx["q"], ctx["v"]
+        th = q[s_th]
+        d = q[s_w] - q[s_b] - s_lever * np.sin(th)
+        dd = v[s_w] - v[s_b] - s_lever * np.cos(th) * v[s_th]
+        return d, s_k * d + s_c * dd
+
+    items.append(work("suspensions", "suspensions", suspensions))
+    if cs is not None:
+        items += _planar_tyres(cs)
+    if forces is not None:
+        items.append(_planar_loads(forces, deck))
+    return items, excl
+
+
+def _planar_tyres(cs):
+    """Tyre items of a planar ContactSet: stored spring energy, damper dissipation (full stretch
+    rates: material plus convective), longitudinal sliding μ N |Δslip| and the travel input."""
+    def tyres(ctx):
+        """Connector force f (x, y), stored energy and damper power of every tyre (the ContactSet's
+        force laws, written out once here with the full stretch rates: material plus convective)."""
+        c = ctx["cache"]
+        if "tyres" in c:
+            return c["tyres"]
+        q, v = ctx["q"], ctx["v"]
+        on = cs.in_contact
+        th = q[cs.th_idx]
+        wth = v[cs.th_idx]
+        co, s = np.cos(th), np.sin(th)
+        road = cs.location < 0
+        S = cs.S
+        # vertical: compression, relative material velocity and the convective slope term
+        yd = (S * q[cs.idx_y]).sum(1)
+        vyd = (S * v[cs.idx_y]).sum(1)
+        comp = cs.h + cs.r - (cs.vy_ref + q[cs.vy_idx] + cs.lever * s - yd)
+        vrel_y = v[cs.vy_idx] + cs.lever * co * wth - vyd
+        fy = -(cs.ky * comp - cs.cy * vrel_y - cs.extra[:, 1])
+        rate_y = vrel_y - cs.vx * ((cs.dS * q[cs.idx_y]).sum(1) + cs.r_slope)
+        # longitudinal: stretch against the anchor on the road or the deck
+        xv = cs.vx_ref + q[cs.vx_idx] + cs.lever * (co - 1.0)
+        xd = np.where(road, q[cs.idx_x[:, 0]], cs.x + (S * q[cs.idx_x]).sum(1))
+        dx = xv - xd - (np.where(road, cs.x, 0.0) + cs.gap_offset + cs.slip)
+        vrel_x = v[cs.vx_idx] - cs.lever * s * wth - (S * v[cs.idx_x]).sum(1)
+        fx = cs.kx * dx + cs.cx * vrel_x + cs.extra[:, 0]
+        rate_x = vrel_x - cs.vx
+        st = np.where(on, 0.5 * cs.ky * comp**2 + 0.5 * cs.kx * dx**2, 0.0)
+        pw = np.where(on, cs.cy * rate_y**2 + cs.cx * rate_x**2, 0.0)
+        f = np.where(on[:, None], np.stack([fx, fy], axis=1), 0.0)
+        snap = (cs.S.copy(), cs.idx_x.copy(), cs.idx_y.copy(), cs.x.copy(), cs.location < 0, cs.gap_offset.copy(),
+                cs.r.copy())
+        c["tyres"] = (f, float(st.sum()), float(pw.sum()), snap, cs.slip.copy())
+        return c["tyres"]
+
+    def anchor(q, snap):
+        """Anchor position plus spring offset (without slip) of every tyre for a saved location."""
+        S, idx_x, idx_y, x, road, gap, r = snap
+        ax = np.where(road, q[idx_x[:, 0]] + x, x + np.einsum("ij,ij->i", S, q[idx_x])) + gap
+        ay = np.where(road, q[idx_y[:, 0]], np.einsum("ij,ij->i", S, q[idx_y])) + r
+        return np.stack([ax, ay], axis=1)
+
+    def fold_travel(a, cur, prev, c, p):
+        qm = 0.5 * (c["q"] + p["q"])
+        dA = anchor(qm, cur[3]) - anchor(qm, prev[3])
+        return a - 0.5 * float(np.sum((cur[0] + prev[0]) * dA))
+
+    return [stored("tyres", "tyres", lambda c: tyres(c)[1]),
+            power("tyre_damping", "tyres", lambda c: tyres(c)[2]),
+            Item("tyre_sliding", "tyres", tyres, lambda a, cur, prev, c, p: a + float(cur[0][:, 0] @ (cur[4] - prev[4]))),
+            Item("input_travel", "input_travel", tyres, fold_travel)]
+
+
+def _planar_loads(fs, deck):
+    """Work of the moving forces on the deck (Hermite weights at the load positions, both ends)."""
+    def sample(ctx):
+        x = fs.x
+        F = np.array([float(f.force) for f in fs.forces])
+        on = (x >= 0.0) & (x <= fs.L)
+        e, xi = deck.locate(x)
+        S, _ = deck.hermite(e, xi)
+        base = deck.coord_index
+        idx = np.stack([base[e] + 1, base[e] + 3, base[e + 1] + 1, base[e + 1] + 3], axis=1)
+        return idx, np.where(on[:, None], S, 0.0) * (-F)[:, None]
+
+    def fold(a, cur, prev, c, p):
+        dq = c["q"] - p["q"]
+        w = 0.5 * (np.sum(cur[1] * dq[cur[0]]) + np.sum(prev[1] * dq[prev[0]]))
+        return a + float(w)
+
+    return Item("input_loads", "input_loads", sample, fold)
+
+
+# ---------------------------------------------------------------------------- spatial layout
+_BEAMS = ("ObjectANCFBeam", "ANCFBeam")  # (Exudyn 1.13.6 reports the type with the prefix)
+#: Exudyn objects that store or dissipate energy: each must belong to an item of a spatial layout
+_ENERGETIC = ("ConnectorCartesianSpringDamper", "ConnectorCoordinateSpringDamper", "ConnectorCoordinateSpringDamperExt",
+              "ConnectorRigidBodySpringDamper", "ConnectorTorsionalSpringDamper", "ANCFCable", "LoadCoordinate") + _BEAMS
+
+
+def spatial_layout(model):
+    """Items of a spatial built model (engine/three_d/model.py): ANCFBeam deck and piers (shadow
+    evaluation, :class:`BeamSet`), ground drivers, the substructure's items
+    (:meth:`~vbi_exudyn.engine.three_d.substructure.BuiltSubstructure3D.energy_items`: hinges,
+    bearings, friction, pier torsion springs) or the core supports, the vehicles' suspension and
+    body-wheel link spring-dampers, and the tyres (:meth:`~vbi_exudyn.engine.three_d.contact.
+    ContactSet3D.energy_sample`). Every energetic Exudyn object must be claimed by an item
+    (NotImplementedError otherwise: a term would be missing silently)."""
+    mbs = model._mbs
+    sd = mbs.systemData
+    ltg = sd.GetNodeLTGODE2
+    items = []
+    deck_els = [int(e) for e in model._deck.elements]
+    beams = [i for i in range(sd.NumberOfObjects()) if mbs.GetObject(i)["objectType"] in _BEAMS]
+    for term, els in (("strain_deck", deck_els), ("strain_piers", [e for e in beams if e not in set(deck_els)])):
+        if els:
+            bs = BeamSet(mbs, els)
+            key = term
+
+            def sample(ctx, bs=bs, key=key):
+                c = ctx["cache"]
+                if key not in c:
+                    c[key] = bs.evaluate(ctx["q"], ctx["v"])
+                return c[key]
+
+            items += [work(term, term, lambda c, s=sample: s(c)[:2], els),
+                      power(f"damping_{term}", "damping", lambda c, s=sample: s(c)[2])]
+    gq, gae = [], []
+    for g in model._grounds.values():
+        if g.moving:
+            c = list(ltg(g.node))
+            for k, obj in enumerate(g.drives):
+                gq.append(c[k])
+                gae.append(int(sd.GetObjectLTGAE(obj)[0]))
+    g_q, g_ae = np.array(gq, dtype=int), np.array(gae, dtype=int)
+    if len(g_q):
+        items.append(work("input_ground", "input_ground", lambda c: (c["q"][g_q], -c["ae"][g_ae])))
+    if model._sub is not None:
+        items += model._sub.energy_items()
+    if model._supports is not None:
+        springs = [o for nm in model._supports.names for d, o in model._supports.connectors[nm].items()
+                   if not model._supports.constraint[nm].get(d, True)]
+        if springs:
+            items.append(connector_work(mbs, "supports", "bearings", springs))
+    cs = model._contacts
+    excl = set()
+    tyre_objs = set()
+    if cs is not None:
+        excl.update(int(x) for x in cs.vehicle_load if x >= 0)
+        for table in cs.conn:
+            for v in table.values():
+                if v[3] >= 0:
+                    excl.add(int(v[3]))
+                tyre_objs.update((int(v[1]), int(v[2])))
+
+        def tyres(ctx):
+            c = ctx["cache"]
+            if "tyres" not in c:
+                c["tyres"] = cs.energy_sample(mbs)
+            return c["tyres"]
+
+        items += [stored("tyres", "tyres", lambda c: tyres(c)[0], tyre_objs),
+                  power("tyre_damping", "tyres", lambda c: tyres(c)[1]),
+                  Item("tyre_sliding", "tyres", tyres,
+                       lambda a, cur, prev, c, p: a + float(np.sum(cur[3] * (cur[4] - prev[4])))),
+                  power("input_travel", "input_travel", lambda c: tyres(c)[2])]
+    # vehicles: every remaining spring-damper on a vehicle body or wheel (suspensions, wheel links)
+    veh_nodes = {int(nd) for bv in model._vehicles for nd in [bv.body_node] + list(bv.wheel_nodes)}
+    veh_bodies = {int(bv.body) for bv in model._vehicles}
+    claimed = {o for it in items for o in it.objects}
+    sus = []
+    for i in range(sd.NumberOfObjects()):
+        o = mbs.GetObject(i)
+        if o["objectType"] not in _ENERGETIC or i in claimed or i in tyre_objs:
+            continue
+        mk = [mbs.GetMarker(m) for m in o.get("markerNumbers", [])]
+        if mk and all(m.get("nodeNumber", -1) in veh_nodes or m.get("bodyNumber", -1) in veh_bodies for m in mk):
+            sus.append(i)
+        else:
+            raise NotImplementedError(f"energy: {o['objectType']} object {i} ({o.get('name', '')}) belongs to no energy item")
+    if sus:
+        items.append(connector_work(mbs, "suspensions", "suspensions", sus))
+    return items, excl

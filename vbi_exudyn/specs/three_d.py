@@ -538,12 +538,17 @@ class Substructure3D:
 
 @dataclass(frozen=True)
 class Output3DSpec:
-    """``deck_points``: x [m] of recorded deck points (default: every midspan); ``every``: record every n-th step."""
+    """``deck_points``: x [m] of recorded deck points (default: every midspan); ``every``: record every n-th step;
+    ``energy``: add the cumulative energy balance channels ``energy/<term>`` [J] and ``Results.meta["energy"]``,
+    as the planar :class:`~vbi_exudyn.specs.scenario.OutputSpec` (:mod:`vbi_exudyn.engine.energy`)."""
 
     deck_points: Optional[Tuple[float, ...]] = None
     every: int = 1
+    energy: bool = False
 
     def __post_init__(self):
+        if not isinstance(self.energy, bool):
+            raise SpecError("outputs.energy", self.energy, "must be True or False")
         if self.deck_points is not None:
             object.__setattr__(self, "deck_points", tuple(float(x) for x in self.deck_points))
         if int(self.every) < 1:

@@ -223,6 +223,51 @@ class ContactSet3D:
             out[c] = p0[2] - (self.z_ref[c] + self.slip[c, 1])
         return out
 
+    def energy_sample(self, mbs):
+        """Tyre energy read-out of the current (converged) state for :mod:`vbi_exudyn.engine.energy`:
+        (stored spring energy [J], damper dissipation power [W], power of the prescribed travel on
+        the tyres [W], elastic horizontal tyre force (n, 2) in x / z [N], committed slip (n, 2) [m]).
+
+        Per connector of a wheel in contact: stretch s = d - offset (d = p1 - p0, Exudyn's
+        ``Displacement``), material relative velocity w (``Velocity``), damper force
+        f_d = c w - c_x v e_x (the explicit load pair of a longitudinal damper belongs to it). The
+        contact point travels at v along the road tangent t = dp0/dx (deck: the element's position
+        field at the marker's local point, road: e_x), so ds/dt = w - v t and the bodies' power is
+        F w = d(k s^2 / 2)/dt + f_d (w - v t) + F v t with F = k s + f_d: the damper dissipates
+        f_d (w - v t), the tyre hands F v t to the prescribed travel (travel power -F v t). Slip
+        moves the offset (x) or the marker (z): its dissipation is F_el Delta slip (energy.py)."""
+        U = Pd = Pt = 0.0
+        fh = np.zeros((self.n, 2))
+        ex = np.array([1.0, 0.0, 0.0])
+        for c in np.flatnonzero(self.in_contact):
+            m0, cv, ch, _ = self.active[c]
+            loc = int(self.location[c])
+            t = ex
+            if loc >= 0:
+                lp = np.asarray(mbs.GetMarkerParameter(m0, "localPosition"), dtype=float)
+                h = 0.25 * float(self.deck.element_length[loc])
+                el = self.deck.elements[loc]
+                pa, pb = (np.asarray(mbs.GetObjectOutputBody(el, _POS, localPosition=[float(lp[0] + sg * h), float(lp[1]),
+                                                                                      float(lp[2])]))
+                          for sg in (-1.0, 1.0))
+                t = (pb - pa) / (2.0 * h)  # exact: the element interpolates linearly along x
+            vt = self.v[c] * t
+            for conn in ((cv,) if ch == cv else (cv, ch)):
+                k = np.asarray(mbs.GetObjectParameter(conn, "stiffness"), dtype=float)
+                cc = np.asarray(mbs.GetObjectParameter(conn, "damping"), dtype=float)
+                s = (np.asarray(mbs.GetObjectOutput(conn, exu.OutputVariableType.Displacement), dtype=float)
+                     - np.asarray(mbs.GetObjectParameter(conn, "offset"), dtype=float))
+                w = np.asarray(mbs.GetObjectOutput(conn, exu.OutputVariableType.Velocity), dtype=float)
+                fe, fd = k * s, cc * w
+                if conn == ch and self.has_cx:
+                    fd[0] -= self.cx[c] * self.v[c]
+                U += 0.5 * float(fe @ s)
+                Pd += float(fd @ (w - vt))
+                Pt -= float((fe + fd) @ vt)
+                if conn == ch:
+                    fh[c] = fe[[0, 2]]
+        return U, Pd, Pt, fh, self.slip.copy()
+
     def post_newton(self, mbs) -> float:
         f = self.forces(mbs)
         N = -f[:, 1]

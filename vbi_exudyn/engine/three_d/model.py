@@ -377,6 +377,11 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
         grid.step(t, gather_now, emit)
 
     hooks.post_step.append(record)
+    energy = None
+    if sc.outputs.energy:  # opt-in energy balance (engine/energy.py), after every committing hook
+        from ..energy import EnergyAccount, spatial_layout
+        energy = EnergyAccount(model, spatial_layout)
+        hooks.post_step.append(energy.post_step)
     if callable(progress):
         hooks.post_step.append(lambda mbs_, t: progress(t))
     hooks.install(mbs)
@@ -396,6 +401,8 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
             "static_wheel_loads": model.static_wheel_loads}
     if model._sub is not None:
         meta.update(model._sub.meta())
+    if energy is not None:
+        energy.add_channels(t_arr, ch, units, meta, sc.dt)
     meta["vehicle_safety"] = _vehicle_safety(model, t_arr, ch)
     meta["solver"] = solver_meta(grid, sc.name, {"abs_tol": float(model._settings.timeIntegration.newton.absoluteTolerance),
                                                   "rel_tol": float(model._settings.timeIntegration.newton.relativeTolerance)},

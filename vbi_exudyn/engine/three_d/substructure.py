@@ -122,6 +122,7 @@ class _Pier:
     # hinge rotation = sign * base coordinate: rigid +1 (Tait-Bryan angles), flexible -1 (slope components)
     hinge_sign: float = 1.0
     top_node: int = -1          # flexible: the column's top node (its coordinates 0..2 are the cap position)
+    yaw_spring: int = -1        # rigid: the GJ/H torsion spring (energy.py)
     ltg: np.ndarray = None      # global ODE2 indices of the base node's coordinates
     top_ltg: np.ndarray = None
     ground_ltg: np.ndarray = None
@@ -394,6 +395,33 @@ class BuiltSubstructure3D:
         self._t_unseated[now & ~self.unseated] = t
         self.unseated |= now
 
+    def energy_items(self) -> list:
+        """Energy items of the piers and bearings (:mod:`vbi_exudyn.engine.energy`): base hinges
+        (committed M dtheta; coupled hinges from their committed state), bearings (connector work
+        F du: elastomeric / spring directions, the vertical spring of a friction bearing), friction
+        (the x-z work of the friction connectors after the slip commit) and the rigid piers' GJ/H
+        torsion springs (``strain_piers``). Flexible columns are ANCF elements (energy.py)."""
+        from ..energy import connector_work, hinge_work, work
+
+        mbs = self._mbs
+        items = [hinge_work(self.hinges)] if self.hinges is not None else []
+        bi = [p.biaxial for p in self.piers if p.biaxial is not None]
+        if bi:
+            items.append(work("hinges_coupled", "hinges", lambda c: (np.concatenate([b.state.theta[0] for b in bi]),
+                                                                     np.concatenate([b.state.moment[0] for b in bi])),
+                              [b.obj for b in bi]))
+        fr = [b.spring for b in self._friction]
+        other = [b.spring for b in self.bearings if b.site.support.kind != "friction"]
+        if other:
+            items.append(connector_work(mbs, "bearings", "bearings", other))
+        if fr:
+            items += [connector_work(mbs, "friction", "friction", fr, comps=(0, 2)),
+                      connector_work(mbs, "friction_vertical", "bearings", fr, comps=(1,))]
+        yaw = [p.yaw_spring for p in self.piers if p.yaw_spring >= 0]
+        if yaw:
+            items.append(connector_work(mbs, "pier_torsion", "strain_piers", yaw))
+        return items
+
     # ------------------------------------------------------------------ channels
     def channels_at_step(self, q=None, v=None, a=None) -> Dict[str, float]:
         """All pier, hinge and bearing channels of the current (converged) state.
@@ -525,12 +553,13 @@ def _build_rigid_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int,
     nm = [_cm(mbs, node, c) for c in range(6)]
     for c in range(3):  # the base moves with its ground node
         _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[_cm(mbs, ground_node, c), nm[c]])
+    yaw = -1
     if p.GJ is not None:  # torsion of the column as a linear yaw spring
-        _add(mbs, eii.CoordinateSpringDamper, markerNumbers=[fixed_marker, nm[4]], stiffness=p.GJ / H, damping=0.0)
+        yaw = _add(mbs, eii.CoordinateSpringDamper, markerNumbers=[fixed_marker, nm[4]], stiffness=p.GJ / H, damping=0.0)
     else:
         _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, nm[4]])  # no yaw
     pier = _Pier(name=name, spec=p, x=float(x), node=node, body=body, ground_node=ground_node,
-                 top_local=(0.0, float(H), 0.0))
+                 top_local=(0.0, float(H), 0.0), yaw_spring=yaw)
     hinge_rows = []
     if p.biaxial_hinge is not None:
         pier.biaxial = _BiaxialHinge(mbs, p.biaxial_hinge, node)

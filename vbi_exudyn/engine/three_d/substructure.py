@@ -324,8 +324,8 @@ class BuiltSubstructure3D:
         n = len(self.bearings)
         shear = np.zeros((n, 2))
         normal = np.zeros(n)
-        ifr = [b.friction_index for b in self._friction]
-        Vf = (hbx.friction_force(self.friction_state, d[ifr][:, [0, 2]], self._k, np.array(self._limit))
+        # the friction bearings' rows of d (bearing order), not their friction indices
+        Vf = (hbx.friction_force(self.friction_state, d[self._fr_rows][:, [0, 2]], self._k, np.array(self._limit))
               if self._friction else None)
         for i, b in enumerate(self.bearings):
             s = b.site.support
@@ -377,8 +377,7 @@ class BuiltSubstructure3D:
         self._t_last = t
         d, _ = self._rel(mbs, velocity=False)
         if self._friction:
-            ifr = [b.friction_index for b in self._friction]
-            self.friction_state = hbx.friction_commit(self.friction_state, d[ifr][:, [0, 2]], self._k,
+            self.friction_state = hbx.friction_commit(self.friction_state, d[self._fr_rows][:, [0, 2]], self._k,
                                                       np.array(self._limit))
             for j, s in enumerate(self.friction_state.slip):
                 self._slip[j][0], self._slip[j][1] = float(s[0]), float(s[1])

@@ -99,12 +99,71 @@ def _check_balance(r, tol=0.02):
     return rel
 
 
+def _load_model(name):
+    spec = importlib.util.spec_from_file_location(f"_te3d_{name}", os.path.join(ROOT, "models", f"{name}.py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _friction_work(r, names):
+    """Trapezoidal integral of the recorded friction shear forces over the bearing displacements (x, z)."""
+    W = 0.0
+    for b in names:
+        for f, u in (("shear_force", "ux_rel"), ("shear_force_z", "uz_rel")):
+            V, d = r[f"bearing/{b}/{f}"], r[f"bearing/{b}/{u}"]
+            W += float(np.sum(0.5 * (V[1:] + V[:-1]) * np.diff(d)))
+    return W
+
+
 def test_spatial_viaduct_alone_energy_balance():
-    """(a) The spatial viaduct alone (both piers yield in both directions, friction bearings slide) under
-    the 3-component record, 3 s at 2 ms: measured max |error| = ... of the peak input."""
+    """(a) The spatial viaduct alone under the 3-component record (x1.5), 3 s at 2 ms: P1's hinges
+    yield in both directions, P2's friction bearings slide. Measured max |error| = 4.3e-6 of the peak
+    input (9.9 MJ; hinges 54 %, elastomeric bearings 17 %, friction 3.6 %, damping 1.9 % of the
+    input); tolerance 2 % (issue 12), and 1e-4 so that a lost term fails. Friction = the integral of
+    the recorded shear forces over the bearing displacements (measured 1e-15) and = the friction laws'
+    own committed work (meta, measured 1e-4: the law's trapezoid of the last step)."""
     r = vx.simulate_3d(_scenario(deck=_deck(), lines=_lines(), excitation=_record(3.0, 1.5), duration=3.0, dt=2e-3))
     rel = _check_balance(r)
+    assert rel < 1e-4
     e = r.meta["energy"]
+    for k in ("hinges", "friction", "bearings", "damping", "strain_piers", "strain_deck", "kinetic", "gravity"):
+        assert e[k] > 0, k
+    h = r.meta["hinges"]["P1"]
+    assert h["ductility"] > 1.0 and h["transverse"]["ductility"] > 1.0
+    assert e["friction"] == pytest.approx(_friction_work(r, ("P2L", "P2R")), rel=1e-9)
+    assert e["friction"] == pytest.approx(sum(f["dissipated_energy"] for f in r.meta["friction"].values()), rel=1e-3)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", ["parked", "moving"])
+def test_spatial_viaduct_with_vehicles_energy_balance(case):
+    """(b) The same viaduct with two trucks and two cars (parked, or moving at 60 km/h in both lanes,
+    two of them leaving the deck for the roads) under the same record, 2.5 s at 1 ms, tyre friction
+    0.35 so that the tyres slide. Measured max |error| 1.7e-5 (parked) / 3.9e-5 (moving) of the peak
+    input (7.1 / 7.6 MJ; tyre sliding 75 / 76 kJ, moving: travel input 354 kJ), the planar account's
+    level; tolerance 2 % (issue 12), 1e-3 so that a lost term fails (a tyre slip counted with the
+    force after the slip only gave 2.3e-4 / 5.7e-4, the travel as a power -F v t without the road
+    points' jump at the deck ends 3.1e-4 moving). 45-55 s each."""
+    lib = _load_model("vehicle_library_3d")
+    kinds = ("two_axle_truck", "passenger_car", "two_axle_truck", "passenger_car")
+    vehicles = []
+    for i, k in enumerate(kinds):
+        v = lib.make_vehicle_3d(k, f"v{i}", tyre_friction=0.35)
+        lane, d = ("L1", 1) if i % 2 == 0 else ("L2", -1)
+        if case == "parked":
+            vehicles.append(vx.VehiclePlacement3D(vehicle=v, lane=lane, position=20.0 + 18.0 * i, direction=d))
+        else:
+            vehicles.append(vx.VehiclePlacement3D(vehicle=v, lane=lane, position=15.0 + 15.0 * i, direction=d,
+                                                  speed=vx.SpeedProfile.constant(60 / 3.6)))
+    r = vx.simulate_3d(_scenario(deck=_deck(), lines=_lines(), vehicles=vehicles, excitation=_record(2.5, 1.5),
+                                 duration=2.5, dt=1e-3))
+    rel = _check_balance(r)
     assert rel < 1e-3
-    for k in ("hinges", "friction", "bearings", "damping", "strain_piers", "strain_deck", "kinetic"):
-        assert e[k] != 0, k
+    e = r.meta["energy"]
+    assert r.meta["tyre_slide_events"] > 0 and e["tyre_sliding"] > 0 and e["tyre_damping"] > 0
+    assert e["tyres"] > 0 and e["suspensions"] > 0
+    if case == "moving":
+        assert e["input_travel"] != 0
+    else:
+        assert e["input_travel"] == 0

@@ -656,6 +656,17 @@ def _planar_loads(fs, deck):
 
 
 # ---------------------------------------------------------------------------- spatial layout
+def _fold_slip(acc, cur, prev, c, p):
+    """Sliding dissipation of a step, 1/2 (F_k + F_k+1) · Delta slip with the elastic tyre forces F
+    (:meth:`~vbi_exudyn.engine.three_d.contact.ContactSet3D.energy_sample`): with s_k+1 = s_k +
+    Delta s_material - Delta slip, the spring's 1/2 k (s_k+1^2 - s_k^2) = 1/2 (F_k + F_k+1) ·
+    (Delta s_material - Delta slip) exactly, so this is the share of the material work the slip took.
+    Only tyres in contact at both ends of the step: the slip that resets the stretch of a landing tyre
+    released no stored energy (its spring energy enters ``tyres`` at touch-down, as in the planar account)."""
+    d = np.where((cur["in_contact"] & prev["in_contact"])[:, None], cur["slip"] - prev["slip"], 0.0)
+    return acc + 0.5 * float(np.sum((cur["elastic_h"] + prev["elastic_h"]) * d))
+
+
 _BEAMS = ("ObjectANCFBeam", "ANCFBeam")  # (Exudyn 1.13.6 reports the type with the prefix)
 #: Exudyn objects that store or dissipate energy: each must belong to an item of a spatial layout
 _ENERGETIC = ("ConnectorCartesianSpringDamper", "ConnectorCoordinateSpringDamper", "ConnectorCoordinateSpringDamperExt",
@@ -723,11 +734,17 @@ def spatial_layout(model):
                 c["tyres"] = cs.energy_sample(mbs)
             return c["tyres"]
 
-        items += [stored("tyres", "tyres", lambda c: tyres(c)[0], tyre_objs),
-                  power("tyre_damping", "tyres", lambda c: tyres(c)[1]),
-                  Item("tyre_sliding", "tyres", tyres,
-                       lambda a, cur, prev, c, p: a + float(np.sum(cur[3] * (cur[4] - prev[4])))),
-                  power("input_travel", "input_travel", lambda c: tyres(c)[2])]
+        def fold_travel(a, cur, prev, c, p):
+            """-1/2 (F_k + F_k+1) · (A(q_m, now) - A(q_m, before)): the prescribed travel moved the road
+            points A under the tyres (q_m the mid-step coordinates, as the planar anchors)."""
+            qm = 0.5 * (c["q"] + p["q"])
+            dA = cs.road_points(qm, cur["snap"]) - cs.road_points(qm, prev["snap"])
+            return a - 0.5 * float(np.sum((cur["force"] + prev["force"]) * dA))
+
+        items += [stored("tyres", "tyres", lambda c: tyres(c)["stored"], tyre_objs),
+                  power("tyre_damping", "tyres", lambda c: tyres(c)["damping"]),
+                  Item("tyre_sliding", "tyres", tyres, _fold_slip),
+                  Item("input_travel", "input_travel", tyres, fold_travel)]
     # vehicles: every remaining spring-damper on a vehicle body or wheel (suspensions, wheel links)
     veh_nodes = {int(nd) for bv in model._vehicles for nd in [bv.body_node] + list(bv.wheel_nodes)}
     veh_bodies = {int(bv.body) for bv in model._vehicles}
@@ -738,7 +755,7 @@ def spatial_layout(model):
         if o["objectType"] not in _ENERGETIC or i in claimed or i in tyre_objs:
             continue
         mk = [mbs.GetMarker(m) for m in o.get("markerNumbers", [])]
-        if mk and all(m.get("nodeNumber", -1) in veh_nodes or m.get("bodyNumber", -1) in veh_bodies for m in mk):
+        if mk and all(int(m.get("nodeNumber", -1)) in veh_nodes or int(m.get("bodyNumber", -1)) in veh_bodies for m in mk):
             sus.append(i)
         else:
             raise NotImplementedError(f"energy: {o['objectType']} object {i} ({o.get('name', '')}) belongs to no energy item")

@@ -47,6 +47,7 @@ class ContactSet3D:
     def __init__(self, mbs, *, deck: BuiltDeck3D, approach: Ground3D, exit_: Ground3D, vehicles: List[BuiltVehicle3D],
                  deck_length: float, duration: float, dt: float, unilateral: bool, iterate_slip: bool = True):
         self.deck = deck
+        self._roads = {ROAD: approach, ROAD_EXIT: exit_}  # (energy read-out: the road points)
         self.iterate_slip = iterate_slip
         self.L = float(deck_length)
         self.unilateral = unilateral
@@ -223,20 +224,22 @@ class ContactSet3D:
             out[c] = p0[2] - (self.z_ref[c] + self.slip[c, 1])
         return out
 
-    def energy_sample(self, mbs):
+    def energy_sample(self, mbs) -> dict:
         """Tyre energy read-out of the current (converged) state for :mod:`vbi_exudyn.engine.energy`:
-        (stored spring energy [J], damper dissipation power [W], power of the prescribed travel on
-        the tyres [W], elastic horizontal tyre force (n, 2) in x / z [N], committed slip (n, 2) [m]).
+        ``stored`` spring energy [J], ``damping`` dissipation power [W], ``force`` F (n, 3) the tyre
+        transmits to the road point [N], ``elastic_h`` elastic horizontal force (n, 2) x / z [N],
+        ``slip`` (n, 2) [m], ``in_contact`` (n,) and ``snap`` (location, x) for :meth:`road_points`.
 
-        Per connector of a wheel in contact: stretch s = d - offset (d = p1 - p0, Exudyn's
-        ``Displacement``), material relative velocity w (``Velocity``), damper force
-        f_d = c w - c_x v e_x (the explicit load pair of a longitudinal damper belongs to it). The
-        contact point travels at v along the road tangent t = dp0/dx (deck: the element's position
-        field at the marker's local point, road: e_x), so ds/dt = w - v t and the bodies' power is
-        F w = d(k s^2 / 2)/dt + f_d (w - v t) + F v t with F = k s + f_d: the damper dissipates
-        f_d (w - v t), the tyre hands F v t to the prescribed travel (travel power -F v t). Slip
-        moves the offset (x) or the marker (z): its dissipation is F_el Delta slip (energy.py)."""
-        U = Pd = Pt = 0.0
+        Per connector of a wheel in contact: stretch s = p1 - p0 - offset (Exudyn's ``Displacement``),
+        material relative velocity w (``Velocity``), damper force f_d = c w - c_x v e_x (the explicit
+        load pair of a longitudinal damper belongs to it), F = k s + f_d. The contact point travels at
+        v along the road tangent t = dp0/dx (deck: the element's position field at the marker's local
+        point, road: e_x), so ds/dt = w - v t: the damper dissipates f_d (w - v t); the tyre hands
+        F (v t) to the prescribed travel, integrated in energy.py as -F dA over the moves A of the road
+        point (which also catches the step where a wheel leaves the deck for the road); slip moves the
+        offset (x) or the marker (z) and dissipates F_el Delta slip (energy.py)."""
+        U = Pd = 0.0
+        F = np.zeros((self.n, 3))
         fh = np.zeros((self.n, 2))
         ex = np.array([1.0, 0.0, 0.0])
         for c in np.flatnonzero(self.in_contact):
@@ -255,18 +258,42 @@ class ContactSet3D:
             for conn in ((cv,) if ch == cv else (cv, ch)):
                 k = np.asarray(mbs.GetObjectParameter(conn, "stiffness"), dtype=float)
                 cc = np.asarray(mbs.GetObjectParameter(conn, "damping"), dtype=float)
-                s = (np.asarray(mbs.GetObjectOutput(conn, exu.OutputVariableType.Displacement), dtype=float)
-                     - np.asarray(mbs.GetObjectParameter(conn, "offset"), dtype=float))
+                s = np.asarray(mbs.GetObjectOutput(conn, exu.OutputVariableType.Displacement), dtype=float)  # p1 - p0 - offset
                 w = np.asarray(mbs.GetObjectOutput(conn, exu.OutputVariableType.Velocity), dtype=float)
                 fe, fd = k * s, cc * w
                 if conn == ch and self.has_cx:
                     fd[0] -= self.cx[c] * self.v[c]
                 U += 0.5 * float(fe @ s)
                 Pd += float(fd @ (w - vt))
-                Pt -= float((fe + fd) @ vt)
+                F[c] += fe + fd
                 if conn == ch:
                     fh[c] = fe[[0, 2]]
-        return U, Pd, Pt, fh, self.slip.copy()
+        if not hasattr(self, "_road_ltg"):
+            self._road_ltg = {code: (np.asarray(list(mbs.systemData.GetNodeLTGODE2(g.node)))[:3] if g.moving else None)
+                              for code, g in self._roads.items()}
+        return {"stored": U, "damping": Pd, "force": F, "elastic_h": fh, "slip": self.slip.copy(),
+                "in_contact": self.in_contact.copy(), "snap": (self.location.copy(), self.x.copy())}
+
+    def road_points(self, q, snap) -> np.ndarray:
+        """Road points (n, 3) under the wheels at their reference lateral positions (without lateral
+        slip) for the saved ``snap`` (location, x) of :meth:`energy_sample` and the extended coordinates
+        ``q``: on the deck the linear interpolation of r + z r_z of the element's two nodes (the
+        ``MarkerBodyPosition`` of the element), on the road the ground node plus (x, 0, z)."""
+        loc, x = snap
+        d = self.deck
+        out = np.zeros((self.n, 3))
+        for c in range(self.n):
+            z = float(self.z_ref[c])
+            if loc[c] >= 0:
+                e = int(loc[c])
+                xi = (x[c] - d.x_nodes[e]) / d.element_length[e]
+                for j, wj in ((e, 1.0 - xi), (e + 1, xi)):
+                    i = d.coord_index[j]
+                    out[c] += wj * (np.array([d.x_nodes[j], 0.0, z]) + q[i:i + 3] + z * q[i + 6:i + 9])
+            else:
+                g = self._road_ltg[int(loc[c])]
+                out[c] = np.array([x[c], 0.0, z]) + (q[g] if g is not None else 0.0)
+        return out
 
     def post_newton(self, mbs) -> float:
         f = self.forces(mbs)

@@ -29,7 +29,7 @@ TERMS = ("kinetic", "gravity", "strain_deck", "strain_piers", "hinges", "bearing
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def _scenario(*, deck, lines=None, vehicles=(), excitation, duration, dt, gravity=9.81, name="energy3d"):
+def _scenario(*, deck, lines=None, vehicles=(), excitation, duration, dt, gravity=9.81, energy=True, name="energy3d"):
     """The one place the spatial test scenarios are built (today a Scenario3D; issue 12's one Scenario
     later). ``lines``: None (the deck on its core supports) or one (name, pier or None, bearings) per
     support line with bearings as (name, support, z)."""
@@ -40,7 +40,7 @@ def _scenario(*, deck, lines=None, vehicles=(), excitation, duration, dt, gravit
                              name=nm) for nm, pier, brs in lines))
     return vx.Scenario3D(deck=deck, substructure=sub, vehicles=tuple(vehicles), excitation=excitation,
                          duration=duration, dt=dt, gravity=gravity, name=name,
-                         outputs=vx.Output3DSpec(energy=True))
+                         outputs=vx.Output3DSpec(energy=energy))
 
 
 # --------------------------------------------------------------------- the spatial viaduct
@@ -167,3 +167,57 @@ def test_spatial_viaduct_with_vehicles_energy_balance(case):
         assert e["input_travel"] != 0
     else:
         assert e["input_travel"] == 0
+
+
+def test_input_energy_of_a_rigid_block_on_elastomeric_bearings_vs_sdof_integration():
+    """A stiff one-span deck (a rigid block, m = 2e5 kg, no gravity) on two linear elastomeric
+    support lines (core supports; k = 2 x 2e7 N/m and c = 2 x 2e5 N s/m in x and, as their default,
+    transversely in z) under two horizontal components, 3 s at 1 ms. Reference: the two SDOFs
+    m u'' + c u' + k u = -m a_g (u relative) integrated by scipy (DOP853, rtol 1e-10) on the same
+    piecewise-linear accelerations, input = 1/2 m_g v_g^2 - integral (k u + c u') v_g dt (m_g = 1 kg:
+    the ground node's regularising mass, driven with the ground); kinetic = 1/2 m |v_g + u'|^2 (+ the
+    ground node's), bearings = 1/2 k u^2 + integral c u'^2 dt. Measured max deviations / peak input
+    (3.4e5 J): input 9.4e-5, kinetic 5.5e-5, bearings 7.9e-5 (generalized-alpha's period error at
+    dt = 1 ms); tolerance 5e-4. The balance closes within 1.4e-7 of the peak input (tol 1e-4)."""
+    from scipy.integrate import solve_ivp
+
+    L, m_l, k, c = 20.0, 1.0e4, 2.0e7, 2.0e5
+    deck = vx.Deck3DSpec(spans=(L,), EI_vertical=1e14, EI_lateral=1e14, GJ=1e13, EA=1e13, mass_per_length=m_l,
+                         torsional_inertia=m_l * 4.0, width=8.0, elements_per_span=2,
+                         supports=(vx.elastomeric_bearing(kx=k, cx=c), vx.elastomeric_bearing(kx=k, cx=c)))
+    T = 3.0
+    gx = default_record("horizontal").trimmed(3.0, 3.0 + T + 0.2).baseline_corrected()
+    gz = default_record("horizontal").trimmed(1.3, 1.3 + T + 0.2).baseline_corrected().scaled(0.8)
+    ex = vx.Excitation3D.uniform(longitudinal=gx, transverse=gz)
+    r = vx.simulate_3d(_scenario(deck=deck, excitation=ex, duration=T, dt=1e-3, gravity=0.0))
+    _check_balance(r, tol=1e-4)
+    m, K, C = m_l * L, 2 * k, 2 * c
+    t = r.time
+    E = 0.5 * (gx.at(t).vel ** 2 + gz.at(t).vel ** 2)  # the 1 kg ground node
+    Tk, Wb = E.copy(), np.zeros_like(t)  # kinetic (block + ground node), bearings (stored + viscous)
+    for g in (gx, gz):
+        tg, ag = np.arange(len(g.acc)) * g.dt, np.asarray(g.acc)  # the record's piecewise-linear acceleration
+        sol = solve_ivp(lambda s, y: [y[1], -np.interp(s, tg, ag) - (C * y[1] + K * y[0]) / m], (0.0, T),
+                        [0.0, 0.0], method="DOP853", rtol=1e-10, atol=1e-12, t_eval=t, max_step=g.dt)
+        u, ud = sol.y
+        vg = g.at(t).vel
+        P = -(K * u + C * ud) * vg
+        E += np.concatenate([[0.0], np.cumsum(0.5 * (P[1:] + P[:-1]) * np.diff(t))])
+        Tk += 0.5 * m * (vg + ud) ** 2
+        D = C * ud**2
+        Wb += 0.5 * K * u**2 + np.concatenate([[0.0], np.cumsum(0.5 * (D[1:] + D[:-1]) * np.diff(t))])
+    dev = {k: float(np.max(np.abs(r[f"energy/{k}"] - ref)) / np.max(np.abs(E)))
+           for k, ref in (("input_ground", E), ("kinetic", Tk), ("bearings", Wb))}
+    print(f"input {r['energy/input_ground'][-1]:.6g} J vs {E[-1]:.6g} J; max deviations / peak input {dev}")
+    assert max(dev.values()) < 5e-4
+
+
+def test_spatial_energy_output_is_opt_in_and_validated():
+    assert vx.Output3DSpec().energy is False
+    with pytest.raises(vx.SpecError, match="outputs.energy"):
+        vx.Output3DSpec(energy="yes")
+    deck = vx.Deck3DSpec(spans=(10.0,), EI_vertical=1e10, EI_lateral=1e10, GJ=1e9, EA=1e10, mass_per_length=1e3,
+                         torsional_inertia=1e3, width=6.0, elements_per_span=2)
+    ex = vx.Excitation3D.uniform(longitudinal=default_record("horizontal"))
+    r = vx.simulate_3d(_scenario(deck=deck, excitation=ex, duration=0.01, dt=1e-3, energy=False))
+    assert not any(k.startswith("energy/") for k in r.channels) and "energy" not in r.meta

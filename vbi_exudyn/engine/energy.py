@@ -1,9 +1,18 @@
-"""Energy accounting of a compiled system (opt-in: ``OutputSpec(energy=True)``).
+"""Energy accounting of a compiled system, planar or spatial (opt-in: ``OutputSpec(energy=True)``,
+``Output3DSpec(energy=True)``).
 
-One vectorised PostStep hook evaluates, once per converged step, the stored energies as
-functions of the state and integrates the works and dissipations with the trapezoidal rule
-over the step (work = ½ (F_k + F_k+1) · Δu, dissipation = ½ (P_k + P_k+1) Δt). All terms
-are cumulative from the first sample (the state after the static gravity stage, t = 0).
+One PostStep hook evaluates, once per converged step, the stored energies as functions of the
+state and integrates the works and dissipations with the trapezoidal rule over the step
+(work = ½ (F_k + F_k+1) · Δu, dissipation = ½ (P_k + P_k+1) Δt). All terms are cumulative from
+the first sample (the state after the static gravity stage, t = 0).
+
+One :class:`EnergyAccount` serves both dimensions. It owns what is generic (kinetic energy from
+Exudyn's constant mass matrix, rigid bodies exactly; the gravity potential; the bookkeeping and the
+channels); what a built model has comes as data, a list of :class:`Item` (stored energies, works,
+powers) from a *layout*: :func:`planar_layout` (engine/model.py) or :func:`spatial_layout`
+(engine/three_d/, with the substructure's and the contact set's own read-outs). A spatial layout
+must claim every energetic Exudyn object (spring-dampers, beams), so a term cannot go missing
+silently.
 
 Balance, every term in J::
 
@@ -13,33 +22,47 @@ Balance, every term in J::
 
 * ``input_ground``: work of the ground-driver constraint forces on the prescribed ground
   displacement, -∫ λ du_g (absolute formulation; λ is the dynamic multiplier).
-* ``input_loads``: work of the moving forces on the deck.
-* ``input_travel``: work of the prescribed travel (the tyre anchors move along the road and
-  the deformed deck): -∫ f · dA with A the anchor position plus the spring offset.
-* ``kinetic``: ½ q̇ᵀ M q̇ minus its initial value (M constant, taken once from Exudyn;
-  rigid bodies with an offset centre of mass are evaluated exactly instead).
+* ``input_loads``: work of the moving forces on the deck (planar).
+* ``input_travel``: work of the prescribed travel (the tyre anchors / road points move along the
+  road and the deformed deck): -∫ f · dA with A the anchor position (planar: plus the spring offset).
+* ``kinetic``: ½ q̇ᵀ M q̇ minus its initial value (M constant, taken once from Exudyn; planar
+  rigid bodies with an offset centre of mass exactly in the angle, spatial rigid bodies (piers,
+  vehicle bodies) from Exudyn's ``KineticEnergy`` body output).
 * ``gravity``: change of the gravity potential (positive when masses rise).
-* ``strain_deck`` / ``strain_piers``: ANCF Cable2D strain energy
+* ``strain_deck`` / ``strain_piers``: planar ANCF Cable2D strain energy
   ∫ (½ EA ε² + ½ EI K²) dx with ε = |r'| - 1, K = (r' × r'') / |r'|² and Exudyn's Gauss rules
-  (5 points for the axial, 3 for the bending term).
+  (5 points for the axial, 3 for the bending term); spatial ANCFBeam: the work of the elements'
+  elastic forces evaluated by Exudyn in a shadow system (:class:`BeamSet`), plus the rigid piers'
+  GJ / H torsion springs.
 * ``damping``: dissipation of the Cable2D strain-rate damping ∫ (d_ε ε̇² + d_K K̇²) dx and of the
-  mass-proportional Rayleigh dashpots Σ c (v_node - v_ground)² (``DampingSpec``).
-* ``hinges``: ∫ M dθ of the pier-base hinges (elastic stored + hysteretic dissipated).
+  mass-proportional Rayleigh dashpots Σ c (v_node - v_ground)² (``DampingSpec``); spatial: the
+  ANCFBeam section damping (-f_d · q̇ from the shadow system).
+* ``hinges``: ∫ M dθ of the pier-base hinges (elastic stored + hysteretic dissipated; spatial:
+  both directions, coupled circular hinges from their committed state).
 * ``bearings``: ∫ F du of the spring / elastomeric bearings and stoppers (stored + viscous) and of
-  the hysteretic (LRB / HDR) bearings (their laws' committed work: stored + dissipated).
-* ``friction``: ∫ V du of the friction bearings (elastic stick + Coulomb sliding).
+  the hysteretic (LRB / HDR) bearings (their laws' committed work: stored + dissipated); spatial:
+  the bearing connectors' work ∫ F · du (all directions; a friction bearing's vertical spring).
+* ``friction``: ∫ V du of the friction bearings (elastic stick + Coulomb sliding; spatial: the x-z
+  work of the circular friction law).
 * ``tyres``: tyre springs' stored energy (zero for a lifted tyre) + tyre damper dissipation
-  + longitudinal sliding dissipation μ N |Δslip|.
-* ``suspensions``: ∫ F du of the suspension spring-dampers between body and axle.
+  (stretch rates relative to the travelling contact point) + sliding dissipation (planar
+  longitudinal F Δslip, spatial x-z ½ (F_k + F_k+1) · Δslip).
+* ``suspensions``: ∫ F du of the suspension spring-dampers between body and axle (spatial: also the
+  stiff body-wheel links).
 * ``balance_error``: input minus the sum of all other terms (numerical dissipation of
   generalized-α, the trapezoidal rule and contact switching); measured 1e-7 to 4e-5 of the
-  peak input, O(dt²), generalized-α (ρ∞ = 0.9, dt = 2 ms) contributing about 1e-6.
+  peak input (planar and spatial), O(dt²), generalized-α (ρ∞ = 0.9, dt = 2 ms) contributing
+  about 1e-6.
 
 The formulation is absolute: ``kinetic`` and ``input_ground`` include the motion of the whole
-bridge with the ground (the relative-formulation input energy differs by these terms).
+bridge with the ground (the relative-formulation input energy differs by these terms), and of
+the 1 kg regularising masses of the ground (and spatial abutment seat) nodes.
 A tyre that lifts off loses its (small) stored energy at the switch and a landing tyre starts
-with its spring's energy at touch-down; both end in ``balance_error``. Measured errors and the
-independent checks of every term: ``tests/test_energy_balance.py``.
+with its spring's energy at touch-down; both end in ``balance_error``. Limits: the spatial layout
+knows the items the spatial engine builds today (no roughness offsets, expansion joints, gaps or
+LRB laws there yet: a new energetic object raises NotImplementedError until it gets an item).
+Measured errors and the independent checks of every term: ``tests/test_energy_balance.py``
+(planar) and ``tests/test_energy_spatial.py`` (spatial).
 """
 from __future__ import annotations
 

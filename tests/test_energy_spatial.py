@@ -23,9 +23,8 @@ from vbi_exudyn.hysteresis.biaxial import CircularBilinear
 from vbi_exudyn.records import default_record
 from vbi_exudyn.specs.three_d_substructure import (Pier3DSpec, elastomeric_bearing_3d, fixed_bearing_3d,
                                                    friction_bearing_3d)
+from test_energy_balance import _check_balance as _planar_check_balance  # the same balance check as planar
 
-TERMS = ("kinetic", "gravity", "strain_deck", "strain_piers", "hinges", "bearings", "friction", "tyres",
-         "suspensions", "damping")
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -89,14 +88,9 @@ def _record(duration, scale):
 
 
 def _check_balance(r, tol=0.02):
-    e = r.meta["energy"]
-    tot = r["energy/input"]
-    parts = sum(r[f"energy/{k}"] for k in TERMS)
-    np.testing.assert_allclose(r["energy/balance_error"], tot - parts, atol=1e-6 * np.max(np.abs(tot)))
-    rel = e["max_abs_balance_error"] / e["max_input"]
-    print({k: f"{v:.4g}" for k, v in e.items()})
-    assert rel < tol, f"energy balance error {rel:.3g} of the peak input"
-    return rel
+    """The planar test's balance check (channels consistent, max |error| / peak input < tol)."""
+    print({k: f"{v:.4g}" for k, v in r.meta["energy"].items()})
+    return _planar_check_balance(r, tol)
 
 
 def _load_model(name):

@@ -116,7 +116,10 @@ def test_spatial_viaduct_alone_energy_balance():
     input (9.9 MJ; hinges 54 %, elastomeric bearings 17 %, friction 3.6 %, damping 1.9 % of the
     input); tolerance 2 % (issue 12), and 1e-4 so that a lost term fails. Friction = the integral of
     the recorded shear forces over the bearing displacements (measured 1e-15) and = the friction laws'
-    own committed work (meta, measured 1e-4: the law's trapezoid of the last step)."""
+    own committed work (meta, measured 1e-4) and = the rigid-plastic Coulomb path integral mu N |du|
+    (measured 4e-5; tol 1 %). (Before the fix of the friction bearings' displacement rows in
+    engine/three_d/substructure.py, P2's friction read A1's bearings: friction work -0.12 MJ, balance
+    error 3.8e-4.)"""
     r = vx.simulate_3d(_scenario(deck=_deck(), lines=_lines(), excitation=_record(3.0, 1.5), duration=3.0, dt=2e-3))
     rel = _check_balance(r)
     assert rel < 1e-4
@@ -127,6 +130,13 @@ def test_spatial_viaduct_alone_energy_balance():
     assert h["ductility"] > 1.0 and h["transverse"]["ductility"] > 1.0
     assert e["friction"] == pytest.approx(_friction_work(r, ("P2L", "P2R")), rel=1e-9)
     assert e["friction"] == pytest.approx(sum(f["dissipated_energy"] for f in r.meta["friction"].values()), rel=1e-3)
+    coulomb = 0.0  # rigid-plastic work mu N |du| along each friction bearing's plan path
+    for b in ("P2L", "P2R"):
+        N = r[f"bearing/{b}/normal_force"]
+        du = np.hypot(np.diff(r[f"bearing/{b}/ux_rel"]), np.diff(r[f"bearing/{b}/uz_rel"]))
+        coulomb += float(np.sum(0.04 * 0.5 * (N[1:] + N[:-1]) * du))
+    print(f"friction {e['friction']:.6g} J, Coulomb path integral {coulomb:.6g} J")
+    assert e["friction"] == pytest.approx(coulomb, rel=0.01)
 
 
 @pytest.mark.slow

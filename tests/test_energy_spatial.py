@@ -114,7 +114,8 @@ def test_spatial_viaduct_alone_energy_balance():
     """(a) The spatial viaduct alone under the 3-component record (x1.5), 3 s at 2 ms: P1's hinges
     yield in both directions, P2's friction bearings slide. Measured max |error| = 4.3e-6 of the peak
     input (9.9 MJ; hinges 54 %, elastomeric bearings 17 %, friction 3.6 %, damping 1.9 % of the
-    input); tolerance 2 % (issue 12), and 1e-4 so that a lost term fails. Friction = the integral of
+    input); tolerance 2 % (issue 12), and 1e-4 so that a lost term fails. It falls as dt^2 (1.7e-5 at
+    4 ms, 1.1e-6 at 1 ms; asserted: 2 ms below half of 4 ms), as the planar account's. Friction = the integral of
     the recorded shear forces over the bearing displacements (measured 1e-15) and = the friction laws'
     own committed work (meta, measured 1e-4) and = the rigid-plastic Coulomb path integral mu N |du|
     (measured 4e-5; tol 1 %). (Before the fix of the friction bearings' displacement rows in
@@ -123,6 +124,8 @@ def test_spatial_viaduct_alone_energy_balance():
     r = vx.simulate_3d(_scenario(deck=_deck(), lines=_lines(), excitation=_record(3.0, 1.5), duration=3.0, dt=2e-3))
     rel = _check_balance(r)
     assert rel < 1e-4
+    r4 = vx.simulate_3d(_scenario(deck=_deck(), lines=_lines(), excitation=_record(3.0, 1.5), duration=3.0, dt=4e-3))
+    assert rel < 0.5 * _check_balance(r4)
     e = r.meta["energy"]
     for k in ("hinges", "friction", "bearings", "damping", "strain_piers", "strain_deck", "kinetic", "gravity"):
         assert e[k] > 0, k

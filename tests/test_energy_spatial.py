@@ -7,8 +7,10 @@ System checks: input = kinetic + gravity + strain + hinges + bearings + friction
 rigid pier (uncoupled bilinear hinges, GJ torsion spring) and a flexible ANCF pier (coupled circular
 hinge), elastomeric and friction bearings, under a 3-component record; (b) the same with parked and
 moving vehicles (tyre dampers, lateral and longitudinal tyre sliding, suspensions, travel input).
-Term check against an independent reference: the input energy of a rigid spatial block on linear
-elastomeric bearings under a two-component horizontal record = a scipy integration of the two SDOFs.
+Term checks against independent references: the input energy (and kinetic and bearing terms) of a
+rigid spatial block on linear elastomeric bearings under a two-component horizontal record = a scipy
+integration of the two SDOFs; the ANCFBeam strain work of the shadow evaluation = Clapeyron's half work
+of gravity on the static sag (and the Euler-Bernoulli closed form); friction = the Coulomb path integral.
 """
 import dataclasses
 import importlib.util
@@ -151,7 +153,7 @@ def test_spatial_viaduct_with_vehicles_energy_balance(case):
     input (7.1 / 7.6 MJ; tyre sliding 75 / 76 kJ, moving: travel input 354 kJ), the planar account's
     level; tolerance 2 % (issue 12), 1e-3 so that a lost term fails (a tyre slip counted with the
     force after the slip only gave 2.3e-4 / 5.7e-4, the travel as a power -F v t without the road
-    points' jump at the deck ends 3.1e-4 moving). 45-55 s each."""
+    points. jump at the deck ends 3.1e-4 moving). 25-55 s each."""
     lib = _load_model("vehicle_library_3d")
     kinds = ("two_axle_truck", "passenger_car", "two_axle_truck", "passenger_car")
     vehicles = []
@@ -228,3 +230,30 @@ def test_spatial_energy_output_is_opt_in_and_validated():
     ex = vx.Excitation3D.uniform(longitudinal=default_record("horizontal"))
     r = vx.simulate_3d(_scenario(deck=deck, excitation=ex, duration=0.01, dt=1e-3, energy=False))
     assert not any(k.startswith("energy/") for k in r.channels) and "energy" not in r.meta
+
+
+def test_ancf_beam_strain_work_of_the_static_sag_is_clapeyron():
+    """The shadow-system strain work of the ANCFBeam deck (:class:`~vbi_exudyn.engine.energy.BeamSet`)
+    along the straight path 0 -> q_static of a simply supported span sagging under its weight equals
+    half the work of gravity on q_static (Clapeyron, linear elasticity; measured -6.7e-7: the geometric
+    nonlinearity of the sag; tol 1e-5) and the Euler-Bernoulli closed form w^2 L^5 / (240 EI)
+    (measured -0.61 %: 20 linear elements; tol 1.5 %)."""
+    from vbi_exudyn.engine.energy import BeamSet, _Gravity
+
+    L, m_l, EI = 20.0, 1.0e4, 2.0e10
+    deck = vx.Deck3DSpec(spans=(L,), EI_vertical=EI, EI_lateral=10 * EI, GJ=1e9, EA=1e11, mass_per_length=m_l,
+                         torsional_inertia=m_l * 4.0, width=8.0, elements_per_span=20)
+    model = vx.compile_scenario_3d(_scenario(deck=deck, excitation=None, duration=0.01, dt=1e-3))
+    n = model.n_coordinates
+    q_s = np.append(model._static_q, 0.0)
+    bs = BeamSet(model._mbs, model._deck.elements)
+    x, w = np.polynomial.legendre.leggauss(5)
+    U = 0.0
+    for xi, wi in zip(0.5 * (x + 1.0), 0.5 * w):
+        qq, f_el, _ = bs.evaluate(xi * q_s, np.zeros(n + 1))
+        U += wi * float(f_el @ (qq / xi))
+    W = float(_Gravity(model._mbs, n, set()).f @ q_s)  # work of the (constant) weights on the sag
+    closed = (m_l * 9.81) ** 2 * L**5 / (240 * EI)
+    print(f"U {U:.6g} J, U / (W / 2) - 1 = {U / (0.5 * W) - 1:.2e}, U / closed form - 1 = {U / closed - 1:.2e}")
+    assert U == pytest.approx(0.5 * W, rel=1e-5)
+    assert U == pytest.approx(closed, rel=0.015)

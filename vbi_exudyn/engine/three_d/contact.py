@@ -48,6 +48,7 @@ class ContactSet3D:
                  deck_length: float, duration: float, dt: float, unilateral: bool, iterate_slip: bool = True):
         self.deck = deck
         self._roads = {ROAD: approach, ROAD_EXIT: exit_}  # (energy read-out: the road points)
+        self._road_ltg = None
         self.iterate_slip = iterate_slip
         self.L = float(deck_length)
         self.unilateral = unilateral
@@ -268,7 +269,7 @@ class ContactSet3D:
                 F[c] += fe + fd
                 if conn == ch:
                     fh[c] = fe[[0, 2]]
-        if not hasattr(self, "_road_ltg"):
+        if self._road_ltg is None:
             self._road_ltg = {code: (np.asarray(list(mbs.systemData.GetNodeLTGODE2(g.node)))[:3] if g.moving else None)
                               for code, g in self._roads.items()}
         return {"stored": U, "damping": Pd, "force": F, "elastic_h": fh, "slip": self.slip.copy(),

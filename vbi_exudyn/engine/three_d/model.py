@@ -114,7 +114,7 @@ class CompiledSpatialModel:
 _PLANAR_ONLY = (("moving_forces", lambda sc: bool(sc.moving_forces)), ("point_masses", lambda sc: bool(sc.point_masses)),
                 ("roughness", lambda sc: sc.roughness is not None),
                 ("ground_displacement", lambda sc: sc.ground_displacement is not None),
-                ("damping", lambda sc: sc.damping is not None), ("outputs.energy", lambda sc: sc.outputs.energy))
+                ("damping", lambda sc: sc.damping is not None))
 
 
 def compile_spatial(scenario: Scenario) -> CompiledSpatialModel:
@@ -476,6 +476,11 @@ def _run(model: CompiledSpatialModel, progress=None) -> Results:
         grid.step(t, gather_now, emit)
 
     hooks.post_step.append(record)
+    energy = None
+    if sc.outputs.energy:  # opt-in energy balance (engine/energy.py), after every committing hook
+        from ..energy import EnergyAccount, spatial_layout
+        energy = EnergyAccount(model, spatial_layout)
+        hooks.post_step.append(energy.post_step)
     if callable(progress):
         hooks.post_step.append(lambda mbs_, t: progress(t))
     hooks.install(mbs)
@@ -502,6 +507,8 @@ def _run(model: CompiledSpatialModel, progress=None) -> Results:
     meta["piers"] = pier_meta(t_arr, ch, [(p.name, float(p.spec.height), getattr(p.spec, "capacity", None))
                                           for p in model._sub.piers] if model._sub is not None else [],
                               meta.get("hinges") or {})
+    if energy is not None:
+        energy.add_channels(t_arr, ch, units, meta, sc.dt)
     meta["vehicle_safety"] = _vehicle_safety(model, t_arr, ch)
     meta["vehicles"] = {bv.name: {"track_width": float(bv.placement.vehicle.track_width),
                                   "cog_height": float(bv.placement.vehicle.total_cog_height)} for bv in model._vehicles}

@@ -139,9 +139,10 @@ def test_planar_only_features_are_refused_by_the_spatial_compiler():
                      moving_forces=(vx.MovingForce(name="f", force=1e4, position=5.0),))
     err = _field(lambda: vx.compile_scenario(sc))
     assert err.field == "scenario.moving_forces" and "spatial" in str(err)
+    damping = vx.DampingSpec()
     err = _field(lambda: vx.compile_scenario(vx.Scenario(deck=_deck("spatial"), duration=0.01, dt=0.005,
-                                                         outputs=vx.OutputSpec(energy=True))))
-    assert err.field == "scenario.outputs.energy" and err.value is True
+                                                         damping=damping)))
+    assert err.field == "scenario.damping" and err.value == damping
 
 
 # ------------------------------------------------------------------ defaults and the public API

@@ -248,3 +248,224 @@ def warm_up() -> None:
     active_set(x, x, b, i, x, 1e-9, 1e-9)
     send_list(i, x, x, b, m2)
     material_fast(x, x, 1.0, b, b)
+
+
+# --------------------------------------------------------------------------- spatial (ANCFBeam deck)
+# The same moving-marker contact on the 3D deck (:class:`vbi_exudyn.engine.three_d.contact.ContactSet3D`).
+# What differs from the planar kernels above is only *which* coordinates and weights make the
+# deck point and which directions the tyre springs act in:
+#
+# * deck point under a wheel at lateral position z (the road marker at local (xi, 0, z) of an
+#   ObjectANCFBeam, NodePointSlope23 coordinates (r, r_y, r_z) per node): with the linear
+#   weights (N0, N1) = :func:`vbi_exudyn.engine.shape.beam3d_weights`, its displacement in each
+#   direction d is the sparse combination  sum_i N_i (q[r_i,d] + z q[r_z,i,d])  of 4 coordinates
+#   (the z r_z term is the torsion / cross-section lever of an eccentric wheel); on a road the
+#   ground node's coordinate with weight 1;
+# * vehicle points: a wheel node (NodePoint) or a point of the body (NodeRigidBodyRxyz, Tait-Bryan
+#   xyz, A = A_x A_y A_z, angular velocity G(theta) theta_dot; Exudyn rigidBodyUtilities) at a
+#   body-fixed local vector; a node is the special case of no rotation and a zero local vector;
+# * tyre springs: vertical (k_y, c_y) deck point - vertical vehicle point, horizontal (k_x, c_x,
+#   k_z, c_z) deck point - horizontal vehicle point (the same point for a wheel without
+#   unsprung mass): f = k (p1 - p0 - offset) + c (v1 - v0), Exudyn's CartesianSpringDamper.
+#
+# Packing (built once by ContactSet3D): ``didx``/``dw`` (n, 3, 4) deck coordinates and weights
+# per direction, ``dref`` (n, 3) reference position of the deck point; ``vidx`` (n, 2, 6) node
+# coordinates (x, y, z, three rotations or the appended zero), ``vref``/``vloc`` (n, 2, 3) node
+# reference position and body-fixed local vector of the vertical (0) and horizontal (1) vehicle
+# point; ``par3`` (n, 10) the columns below.
+KX3, KY3, KZ3, CX3, CY3, CZ3, MU3, H3, ZREF3 = range(9)
+_yield_circle = njit(cache=True)(plasticity.yield_circle)
+
+
+@njit(cache=True)
+def locate_beam3d(x, x_nodes, elem_len, L, location):
+    """(location code, local x from the element start [m], s = xi / le, changed flag) of every
+    wheel; on a road s = 0 (element search: :func:`vbi_exudyn.engine.shape.locate`)."""
+    n = x.size
+    loc = np.empty(n, np.int64)
+    xi = np.zeros(n)
+    s = np.zeros(n)
+    changed = np.zeros(n, np.bool_)
+    for c in range(n):
+        xc = x[c]
+        if xc < 0.0 or xc > L:
+            loc[c] = ROAD if xc < 0.0 else ROAD_EXIT
+        else:
+            e, z = _locate(x_nodes, xc)
+            loc[c] = e
+            xi[c] = z
+            s[c] = z / elem_len[e]
+        changed[c] = loc[c] != location[c]
+    return loc, xi, s, changed
+
+
+@njit(cache=True)
+def deck_weights_beam3d(x, xi, z, loc, N, base, ground, elem_len, didx, dw, dref, local):
+    """Fill the deck-point combination (``didx``, ``dw``, ``dref``) and the road markers' local
+    positions ``local`` (n, 3) of every wheel: on the deck the 9-coordinate ANCFBeam nodes
+    ``base[e]``, ``base[e + 1]`` with weights (N0, N0 z, N1, N1 z) per direction (``N`` from
+    :func:`vbi_exudyn.engine.shape.beam3d_weights`); on a road the ground node coordinates
+    ``ground`` (3 rows: approach, exit, unused; 3 columns x, y, z; the appended zero for a
+    fixed ground) with weight 1, the marker moving with the wheel on the ground body."""
+    for c in range(x.size):
+        lc = loc[c]
+        zc = z[c]
+        dref[c, 0] = x[c]
+        dref[c, 1] = 0.0
+        dref[c, 2] = zc
+        if lc < 0:
+            g = 0 if lc == ROAD else 1
+            for d in range(3):
+                didx[c, d, 0] = ground[g, d]
+                dw[c, d, 0] = 1.0
+                for k in range(1, 4):
+                    didx[c, d, k] = ground[g, d]
+                    dw[c, d, k] = 0.0
+            local[c, 0] = x[c]
+        else:
+            b0 = base[lc]
+            b1 = base[lc + 1]
+            n0 = N[c, 0]
+            n1 = N[c, 1]
+            for d in range(3):
+                didx[c, d, 0] = b0 + d
+                didx[c, d, 1] = b0 + 6 + d
+                didx[c, d, 2] = b1 + d
+                didx[c, d, 3] = b1 + 6 + d
+                dw[c, d, 0] = n0
+                dw[c, d, 1] = n0 * zc
+                dw[c, d, 2] = n1
+                dw[c, d, 3] = n1 * zc
+            local[c, 0] = xi[c] - 0.5 * elem_len[lc]
+        local[c, 1] = 0.0
+        local[c, 2] = zc
+
+
+@njit(cache=True)
+def _vehicle_point(q, v, idx, ref, loc, p, vel):
+    """Position and velocity of a node or body point (Tait-Bryan xyz rotations)."""
+    t0 = q[idx[3]]
+    t1 = q[idx[4]]
+    t2 = q[idx[5]]
+    c0, s0, c1, s1, c2, s2 = np.cos(t0), np.sin(t0), np.cos(t1), np.sin(t1), np.cos(t2), np.sin(t2)
+    a0 = c1 * c2 * loc[0] - c1 * s2 * loc[1] + s1 * loc[2]
+    a1 = (s0 * s1 * c2 + c0 * s2) * loc[0] + (-s0 * s1 * s2 + c0 * c2) * loc[1] - s0 * c1 * loc[2]
+    a2 = (-c0 * s1 * c2 + s0 * s2) * loc[0] + (c0 * s1 * s2 + s0 * c2) * loc[1] + c0 * c1 * loc[2]
+    d0 = v[idx[3]]
+    d1 = v[idx[4]]
+    d2 = v[idx[5]]
+    w0 = d0 + s1 * d2
+    w1 = c0 * d1 - c1 * s0 * d2
+    w2 = s0 * d1 + c0 * c1 * d2
+    p[0] = ref[0] + q[idx[0]] + a0
+    p[1] = ref[1] + q[idx[1]] + a1
+    p[2] = ref[2] + q[idx[2]] + a2
+    vel[0] = v[idx[0]] + w1 * a2 - w2 * a1
+    vel[1] = v[idx[1]] + w2 * a0 - w0 * a2
+    vel[2] = v[idx[2]] + w0 * a1 - w1 * a0
+
+
+@njit(cache=True)
+def kinematics_beam3d(q, v, didx, dw, dref, vidx, vref, vloc, par, off, geo_y, out):
+    """Tyre forces of every wheel as if in contact, into ``out`` (n, 8): vertical connector force
+    f_y, horizontal f_x, f_z (connector convention, the contact force is N = -f_y), tyre
+    compression geo_y - (p1_y - p0_y) [m] (``geo_y`` = h + r), the elastic horizontal forces
+    k_x (p1 - p0 - off)_x, k_z (p1 - p0)_z, the deck point's z and the horizontal vehicle
+    point's z [m]. ``off`` (n, 2): the connector offsets (x, y) as sent."""
+    p0 = np.empty(3)
+    v0 = np.empty(3)
+    p1 = np.empty(3)
+    v1 = np.empty(3)
+    p2 = np.empty(3)
+    v2 = np.empty(3)
+    for c in range(out.shape[0]):
+        for d in range(3):
+            pd = dref[c, d]
+            vd = 0.0
+            for k in range(4):
+                pd += dw[c, d, k] * q[didx[c, d, k]]
+                vd += dw[c, d, k] * v[didx[c, d, k]]
+            p0[d] = pd
+            v0[d] = vd
+        _vehicle_point(q, v, vidx[c, 0], vref[c, 0], vloc[c, 0], p1, v1)
+        _vehicle_point(q, v, vidx[c, 1], vref[c, 1], vloc[c, 1], p2, v2)
+        out[c, 0] = par[c, KY3] * (p1[1] - p0[1] - off[c, 1]) + par[c, CY3] * (v1[1] - v0[1])
+        ex = par[c, KX3] * (p2[0] - p0[0] - off[c, 0])
+        ez = par[c, KZ3] * (p2[2] - p0[2])
+        out[c, 1] = ex + par[c, CX3] * (v2[0] - v0[0])
+        out[c, 2] = ez + par[c, CZ3] * (v2[2] - v0[2])
+        out[c, 3] = geo_y[c] - (p1[1] - p0[1])
+        out[c, 4] = ex
+        out[c, 5] = ez
+        out[c, 6] = p0[2]
+        out[c, 7] = p2[2]
+
+
+@njit(cache=True)
+def tyre_return_mapping_circle(kin, par, in_contact, slip, friction_tol):
+    """Combined tyre friction |(F_x, F_z)| <= mu N on a converged state: radial return of the
+    elastic horizontal force (:func:`vbi_exudyn.engine.plasticity.yield_circle`); the excess
+    moves the slip (x, z) [m] in place. Tyres whose total horizontal force is below 0.9 mu N
+    are skipped. Returns the flags of the tyres that slid."""
+    n = kin.shape[0]
+    moved = np.zeros(n, np.bool_)
+    for c in range(n):
+        if not in_contact[c]:
+            continue
+        mu = par[c, MU3]
+        if not np.isfinite(mu):
+            continue
+        lim = mu * max(-kin[c, 0], 0.0)
+        if np.hypot(kin[c, 1], kin[c, 2]) <= 0.9 * lim:
+            continue
+        fx, fz = kin[c, 4], kin[c, 5]
+        rx, rz, over = _yield_circle(fx, fz, lim, lim * (1.0 + friction_tol) + 1e-9 * par[c, KX3])
+        if over:
+            slip[c, 0] += (fx - rx) / par[c, KX3]
+            slip[c, 1] += (fz - rz) / par[c, KZ3]
+            moved[c] = True
+    return moved
+
+
+@njit(cache=True)
+def spring_offsets_beam3d(slip, r, r_slope, vx, par, sent):
+    """Connector offsets (x, y) per wheel: tyre slip plus the longitudinal damper's travel-speed
+    force over k_x (c_x v / k_x, instead of a load pair), and wheel height plus roughness plus the
+    vertical damper's convective roughness term over k_y (c_y v r' / k_y); flags of the x and the
+    y offsets that differ from ``sent`` (NaN: never sent)."""
+    n = slip.shape[0]
+    ox = np.empty(n)
+    oy = np.empty(n)
+    dx = np.empty(n, np.bool_)
+    dy = np.empty(n, np.bool_)
+    for c in range(n):
+        a = slip[c, 0] + par[c, CX3] * vx[c] / par[c, KX3]
+        b = par[c, H3] + r[c] + par[c, CY3] * vx[c] * r_slope[c] / par[c, KY3]
+        ox[c] = a
+        oy[c] = b
+        dx[c] = not (a == sent[c, 0])
+        dy[c] = not (b == sent[c, 1])
+    return ox, oy, dx, dy
+
+
+def warm_up_spatial() -> None:
+    """Compile (or load from the cache) the spatial kernels, outside any timed solve."""
+    n = 1
+    x = np.zeros(n)
+    b = np.ones(n, np.bool_)
+    i = np.zeros(n, np.int64)
+    par = np.ones((n, 10))
+    q = np.zeros(40)
+    didx = np.zeros((n, 3, 4), np.int64)
+    dw = np.zeros((n, 3, 4))
+    m3 = np.zeros((n, 3))
+    vidx = np.zeros((n, 2, 6), np.int64)
+    v23 = np.zeros((n, 2, 3))
+    kin = np.zeros((n, 8))
+    m2 = np.zeros((n, 2))
+    loc, xi, s, _ = locate_beam3d(x, np.array([0.0, 1.0]), np.array([1.0]), 1.0, i)
+    deck_weights_beam3d(x, xi, x, loc, m2, np.zeros(2, np.int64), np.zeros((3, 3), np.int64), np.ones(1), didx, dw, m3, m3.copy())
+    kinematics_beam3d(q, q, didx, dw, m3, vidx, v23, v23, par, m2, x, kin)
+    tyre_return_mapping_circle(kin, par, b, m2, 1e-4)
+    spring_offsets_beam3d(m2, x, x, x, par, m2)
+    active_set(x, x, b, i, x, 1e-9, 1e-9)

@@ -567,6 +567,11 @@ class Scenario3D:
     excitation : Excitation3D, optional
     solver : SolverSpec
     outputs : Output3DSpec
+    roughness : RoughnessProfile or (RoughnessProfile, RoughnessProfile), optional
+        Road profile r(x) [m] along the deck and the approach roads, as the 2D
+        ``Scenario.roughness``: one profile for both wheel tracks (left and right identical), or a
+        pair (left, right) -- the tracks of the wheels on the driver's left and right -- e.g. two
+        profiles generated coherently or simply two given ones.
     iterate_tyre_slip : bool
         True (default): the step is repeated after a tyre slid, as in 2D; False: the slip is
         committed once per converged step (PostStep), so the tyre force may exceed mu N for one
@@ -590,6 +595,7 @@ class Scenario3D:
     outputs: Output3DSpec = field(default_factory=Output3DSpec)
     substructure: Optional[Substructure3D] = None
     iterate_tyre_slip: bool = True
+    roughness: object = None
     name: str = "scenario3d"
     allow_implausible: bool = False
 
@@ -626,6 +632,17 @@ class Scenario3D:
                     if not (0.0 <= x <= L):
                         raise SpecError(f"vehicle[{v.name}].position", p.position,
                                         f"puts axle {i + 1} at x = {x:.3f} m, off the deck [0, {L:g}] m")
+        if self.roughness is not None:
+            def _profile(r):
+                return hasattr(r, "elevation") and hasattr(r, "slope")
+
+            rough = self.roughness
+            if not _profile(rough):
+                pair = tuple(rough) if isinstance(rough, (tuple, list)) else ()
+                if len(pair) != 2 or not all(_profile(r) for r in pair):
+                    raise SpecError("scenario3d.roughness", rough,
+                                    "must be a RoughnessProfile (both wheel tracks) or a pair (left, right) of RoughnessProfile")
+                object.__setattr__(self, "roughness", pair)
         if self.outputs.deck_points is not None:
             for x in self.outputs.deck_points:
                 if not (0.0 <= x <= L):

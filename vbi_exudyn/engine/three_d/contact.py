@@ -1,21 +1,44 @@
-"""Moving tyre contacts on the 3D deck (the 2D "moving marker" pattern, per wheel).
+"""Moving tyre contacts on the 3D deck: the planar moving-marker contact
+(:mod:`vbi_exudyn.engine.contact`) with its compiled per-step arithmetic
+(:mod:`vbi_exudyn.engine.contact_kernels`, spatial section).
 
-Every wheel has one ``MarkerBodyPosition`` per deck element it can reach (and the ground node of
-each approach road) with its tyre connectors, inactive. PreStep moves the marker of the element
-under the wheel to the contact point at the step's end time -- at the wheel's lateral position
-``z_ref + slip_z`` on the (eccentric) deck cross-section -- and switches its connectors on.
-A wheel with unsprung mass has two built-in spring-dampers: vertical (deck point - wheel node)
+Every wheel has one ``MarkerBodyPosition`` per deck element it can reach (and one on the ground
+body of each approach road) with its tyre connectors, inactive. PreStep moves the marker of the
+element under the wheel to the contact point at the step's end time -- at the wheel's lateral
+position ``z_ref + slip_z`` on the (eccentric) deck cross-section -- and switches its connectors
+on. A wheel with unsprung mass has two built-in spring-dampers: vertical (deck point - wheel node)
 and horizontal (deck point - body point at road level under the wheel, x longitudinal, z
-lateral); a wheel without unsprung mass has one with all three directions.
+lateral); a wheel without unsprung mass has one with all three directions. No Python runs inside
+Newton.
 
-PostNewton works on the converged step: unilateral active set (lift-off when the contact force
-becomes tensile, landing on penetration; the step is repeated). The combined tyre friction limit
-|(F_x, F_z)| <= mu N is a return mapping of the elastic horizontal force: the excess moves the
-contact point (the spring offset / marker position). With ``iterate_slip`` (default) it is applied
-in PostNewton and the step repeated, as in 2D; without, the slip is committed once per converged
-step in PostStep and the tyre force may exceed mu N within that step (measured: 3D benchmark
-1.7x faster; gross sliding onset +0.56 % instead of +0.42 % of mu g; body acceleration peaks
-while sliding 2.6 % higher).
+As in 2D, the deck point under a wheel is a sparse linear combination of the coordinates (the
+linear ANCFBeam weights :func:`vbi_exudyn.engine.shape.beam3d_weights` on the position and
+cross-section vector r_z of the element's two nodes, so an eccentric wheel twists the deck),
+recomputed per step; the vehicle points are node or body points. The contact forces, tyre
+compression and friction return mapping are evaluated from the state vector by compiled kernels
+(no Exudyn output calls per wheel), which give the connectors' forces to round-off
+(tests/test_contact_spatial.py). Per step and deck wheel one Exudyn call remains (marker
+position); spring offsets are sent only when they change.
+
+Road roughness (``roughness``: one profile for both wheel tracks, or a pair (left, right) by the
+driver's view, :class:`~vbi_exudyn.roughness.RoughnessProfile` each) enters as in 2D: the vertical
+spring offset is h + r(x) at the wheel's material x, and the convective part of the contact
+point's velocity over the profile, v r'(x), is an explicit damper force sent as an offset shift
+c_y v r' / k_y (the travel speed seen by the longitudinal damper likewise: c_x v / k_x).
+Limits: the deck slope under a wheel is not in the convective damper term (linear elements: the
+slope jumps at the nodes; 2D includes it); no dead-load camber; roughness evaluated at the end of
+the step for the whole step (as 2D).
+
+PostNewton works on the converged step: unilateral active set
+(:func:`~vbi_exudyn.engine.contact_kernels.active_set`, the planar one: lift-off when the contact
+force becomes tensile, landing on penetration with a compressive force; the step is repeated).
+The combined tyre friction limit |(F_x, F_z)| <= mu N is the radial return mapping
+(:func:`vbi_exudyn.engine.plasticity.yield_circle`, compiled) of the elastic horizontal force:
+the excess moves the contact point (the spring offset / marker position). With ``iterate_slip``
+(default) it is applied in PostNewton and the step repeated, as in 2D; without, the slip is
+committed once per converged step in PostStep and the tyre force may exceed mu N within that step
+(measured: 3D benchmark 1.7x faster; gross sliding onset +0.56 % instead of +0.42 % of mu g; body
+acceleration peaks while sliding 2.6 % higher).
 
 Connector convention: f = k (p1 - p0 - offset) + d (v1 - v0) acts as -f on the vehicle
 (marker 1); the contact force is compression positive, N = -f_y.
@@ -26,9 +49,9 @@ from typing import List
 
 import numpy as np
 
-from .._exu import eii, exu
+from .. import shape
+from .._exu import eii
 from ..hooks import DISCONTINUOUS_REPEAT
-from ..plasticity import radial_scale
 from .deck import BuiltDeck3D, Ground3D
 from .vehicles import BuiltVehicle3D, axle_offsets
 
@@ -39,19 +62,35 @@ FRICTION_TOL = 1.0e-4
 ROAD, ROAD_EXIT = -1, -3
 MARGIN = 1.0  # [m] of deck around each wheel's travel that gets connectors
 
-_FORCE = exu.OutputVariableType.Force
-_POS = exu.OutputVariableType.Position
+
+def wheel_tracks(roughness):
+    """(left, right) road profiles of a ``roughness`` value: None, one profile (both tracks) or a
+    pair (left, right)."""
+    if roughness is None:
+        return None
+    if hasattr(roughness, "elevation"):
+        return (roughness, roughness)
+    left, right = roughness
+    return (left, right)
 
 
 class ContactSet3D:
+    """All wheel-road contacts of one compiled 3D system (vectorised, compiled kernels)."""
+
     def __init__(self, mbs, *, deck: BuiltDeck3D, approach: Ground3D, exit_: Ground3D, vehicles: List[BuiltVehicle3D],
-                 deck_length: float, duration: float, dt: float, unilateral: bool, iterate_slip: bool = True):
+                 deck_length: float, duration: float, dt: float, unilateral: bool, iterate_slip: bool = True,
+                 roughness=None):
+        # compiled kernels, imported only when a model has vehicles (numba costs ~1 s and ~50 MB)
+        from .. import contact_kernels
+        self._ck = contact_kernels
         self.deck = deck
+        self.grounds = {ROAD: approach, ROAD_EXIT: exit_}
         self.iterate_slip = iterate_slip
         self.L = float(deck_length)
         self.unilateral = unilateral
         self.dt = dt
         self.vehicles = vehicles
+        self.tracks = wheel_tracks(roughness)
         n_out = int(round(duration / dt)) + 3
         t_grid = np.arange(n_out) * dt
         rows = []
@@ -68,17 +107,14 @@ class ContactSet3D:
         self.wheels = [r["w"] for r in rows]
         self.vehicle_index = np.array([r["iv"] for r in rows], dtype=int)
         self.names = [f"vehicle/{vehicles[r['iv']].name}/{r['w'].label}" for r in rows]
-        self.k = np.array([w.k for w in self.wheels]).reshape(n, 3)
-        self.mu = np.array([w.mu for w in self.wheels])
-        self.h = np.array([w.contact_height for w in self.wheels])
-        self.z_ref = np.array([w.z_ref for w in self.wheels])
+        self.k = np.array([w.k for w in self.wheels], dtype=float).reshape(n, 3)
+        self.c = np.array([w.c for w in self.wheels], dtype=float).reshape(n, 3)
+        self.mu = np.array([w.mu for w in self.wheels], dtype=float)
+        self.h = np.array([w.contact_height for w in self.wheels], dtype=float)
+        self.z_ref = np.array([w.z_ref for w in self.wheels], dtype=float)
+        self.right = np.array([w.side > 0 for w in self.wheels], dtype=bool)  # wheel track (driver's view)
         self.split = np.array([not w.on_body for w in self.wheels], dtype=bool)
-        # a longitudinal tyre damper sees the travel speed (the contact point moves over material
-        # points): explicit load pairs c_x v cancel that, as in 2D
-        self.cx = np.array([w.c[0] for w in self.wheels]) if n else np.zeros(0)
-        self.has_cx = bool(np.any(self.cx > 0))
-        self.vehicle_load = [int(mbs.AddLoad(eii.LoadForceVector(markerNumber=w.horizontal_marker, loadVector=[0.0, 0.0, 0.0])))
-                             if self.has_cx else -1 for w in self.wheels]
+        self.cx = self.c[:, 0].copy()
         self.slip = np.zeros((n, 2))  # committed tyre slip (x, z) [m]
         self.conn = []
         ne = len(deck.elements)
@@ -91,13 +127,13 @@ class ContactSet3D:
                 e_hi, _ = deck.locate(np.array([min(hi, self.L)]))
                 for e in range(int(e_lo[0]), min(int(e_hi[0]), ne - 1) + 1):
                     m = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=deck.elements[e], localPosition=[0.0, 0.0, w.z_ref])))
-                    table[e] = (m,) + self._connectors(mbs, m, w) + (self._load(mbs, m),)
+                    table[e] = (m,) + self._connectors(mbs, m, w) + (-1,)
             for code, gr, used in ((ROAD, approach, r["x"].min() < 0.0), (ROAD_EXIT, exit_, r["x"].max() > self.L)):
                 if used:
                     # a moving marker on the ground body, like on the deck (a fixed marker with a moving
                     # spring offset made Newton stagnate for wheels with unsprung mass, measured)
                     m = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=gr.body, localPosition=[0.0, 0.0, w.z_ref])))
-                    table[code] = (m,) + self._connectors(mbs, m, w) + (self._load(mbs, m),)
+                    table[code] = (m,) + self._connectors(mbs, m, w) + (-1,)
             self.conn.append(table)
         self.location = np.full(n, -2, dtype=int)
         self.active = [None] * n
@@ -105,12 +141,17 @@ class ContactSet3D:
         self.flips = np.zeros(n, dtype=int)
         self.x = np.zeros(n)
         self.v = np.zeros(n)
+        self.r = np.zeros(n)
+        self.r_slope = np.zeros(n)
         self.switches = 0
         self.lift_events = 0
         self.slide_events = 0
-
-    def _load(self, mbs, m0) -> int:
-        return int(mbs.AddLoad(eii.LoadForceVector(markerNumber=m0, loadVector=[0.0, 0.0, 0.0]))) if self.has_cx else -1
+        self.repeats = {"contact": 0, "tyre_slip": 0}
+        self._marker_of = np.full(n, -1, dtype=int)
+        self._cv_of = np.full(n, -1, dtype=int)
+        self._ch_of = np.full(n, -1, dtype=int)
+        self._sent = np.full((n, 2), np.nan)  # connector offsets (x, y) last sent (NaN: send again)
+        self._ready = False
 
     @staticmethod
     def _connectors(mbs, m0, w):
@@ -126,158 +167,217 @@ class ContactSet3D:
         mask_v, mask_h = np.array([0.0, 1.0, 0.0]), np.array([1.0, 0.0, 1.0])
         return add(w.contact_marker, w.k * mask_v, w.c * mask_v), add(w.horizontal_marker, w.k * mask_h, w.c * mask_h)
 
+    # ------------------------------------------------------------------ after Assemble
+    def finalize(self, mbs, n_ode2: int) -> None:
+        """Global coordinate indices and the packed kernel arrays (call after ``mbs.Assemble()``)."""
+        ck = self._ck
+        ck.warm_up_spatial()
+        n = self.n
+        self.dummy = dummy = int(n_ode2)  # index of an appended zero in the extended state vector
+        ltg = mbs.systemData.GetNodeLTGODE2
+        self.deck_base = np.array([ltg(nd)[0] for nd in self.deck.nodes], dtype=np.int64)
+        self._ground = np.full((3, 3), dummy, dtype=np.int64)
+        for row, code in ((0, ROAD), (1, ROAD_EXIT)):
+            gr = self.grounds[code]
+            if gr.moving:
+                self._ground[row] = list(ltg(gr.node))[:3]
+        self._vidx = np.full((n, 2, 6), dummy, dtype=np.int64)
+        self._vref = np.zeros((n, 2, 3))
+        self._vloc = np.zeros((n, 2, 3))
+        for c, w in enumerate(self.wheels):
+            for j, mk in enumerate((w.contact_marker, w.horizontal_marker)):
+                self._vidx[c, j], self._vref[c, j], self._vloc[c, j] = self._vehicle_point(mbs, mk, dummy)
+        self._par = np.zeros((n, 10))
+        for col, val in ((ck.KX3, self.k[:, 0]), (ck.KY3, self.k[:, 1]), (ck.KZ3, self.k[:, 2]), (ck.CX3, self.c[:, 0]),
+                         (ck.CY3, self.c[:, 1]), (ck.CZ3, self.c[:, 2]), (ck.MU3, self.mu), (ck.H3, self.h),
+                         (ck.ZREF3, self.z_ref)):
+            self._par[:, col] = val
+        self._didx = np.full((n, 3, 4), dummy, dtype=np.int64)
+        self._dw = np.zeros((n, 3, 4))
+        self._dref = np.zeros((n, 3))
+        self._local = np.zeros((n, 3))
+        self._xi = np.zeros(n)
+        self._N = np.zeros((n, 2))
+        self._kin = np.zeros((n, 8))
+        self._ready = True
+
+    @staticmethod
+    def _vehicle_point(mbs, marker, dummy):
+        """(coordinate indices x, y, z, rx, ry, rz; reference position; body-fixed local vector) of
+        a vehicle marker: a node position or a point of a rigid body (NodeRigidBodyRxyz)."""
+        m = mbs.GetMarker(marker)
+        if "bodyNumber" in m:
+            node = int(mbs.GetObject(m["bodyNumber"])["nodeNumber"])
+            loc = np.asarray(m["localPosition"], dtype=float)
+        else:
+            node, loc = int(m["nodeNumber"]), np.zeros(3)
+        g = list(mbs.systemData.GetNodeLTGODE2(node))
+        ref = np.asarray(mbs.GetNodeParameter(node, "referenceCoordinates"), dtype=float)
+        if len(g) == 6:
+            if np.any(ref[3:6] != 0.0):
+                raise RuntimeError("contact kernels assume a vehicle body with zero reference rotation")
+            idx = g
+        else:
+            idx, loc = g[:3] + [dummy] * 3, np.zeros(3)
+        return np.array(idx, dtype=np.int64), ref[:3], loc
+
+    def _state(self, mbs):
+        sd = mbs.systemData
+        q = np.append(sd.GetODE2Coordinates(), 0.0)
+        v = np.append(sd.GetODE2Coordinates_t(), 0.0)
+        return q, v
+
+    # ------------------------------------------------------------------ travel and placement
     def travel(self, t: float):
         """Contact x [m] and travel velocity [m/s] of every wheel at time t."""
         k = int(round(t / self.dt))
         if abs(k * self.dt - t) <= 1e-9 * self.dt and k < len(self.x_table):
             return self.x_table[k], self.v_table[k]
         x, v = np.empty(self.n), np.empty(self.n)
-        for c in range(self.n):
-            bv = self.vehicles[self.vehicle_index[c]]
-            xf, vf = bv.placement.front_axle_x(np.array([t]), self.L)
-            x[c], v[c] = xf[0] + self.offset[c], vf[0]
+        tt = np.array([t])
+        for iv, bv in enumerate(self.vehicles):
+            rows = self.vehicle_index == iv
+            xf, vf = bv.placement.front_axle_x(tt, self.L)
+            x[rows], v[rows] = xf[0] + self.offset[rows], vf[0]
         return x, v
 
     def _switch(self, mbs, c, on: bool):
-        _, cv, ch, ld = self.active[c]
+        _, cv, ch, _ = self.active[c]
         mbs.SetObjectParameter(cv, "activeConnector", on)
         if ch != cv:
             mbs.SetObjectParameter(ch, "activeConnector", on)
-        if self.has_cx:
-            f = float(self.cx[c] * self.v[c]) if on else 0.0
-            mbs.SetLoadParameter(ld, "loadVector", [-f, 0.0, 0.0])
-            mbs.SetLoadParameter(self.vehicle_load[c], "loadVector", [f, 0.0, 0.0])
 
     def place(self, mbs, t_next: float) -> None:
+        """Move every contact to its position at ``t_next`` (PreStep, and before the static stage)."""
+        if not self._ready:
+            raise RuntimeError("ContactSet3D.finalize(mbs, n) must be called after mbs.Assemble()")
+        ck = self._ck
         x, self.v = self.travel(t_next)
         self.x = x
         self.flips[:] = 0
-        on = (x >= 0.0) & (x <= self.L)
-        e, xi = self.deck.locate(x)
-        loc = np.where(on, e, np.where(x < 0.0, ROAD, ROAD_EXIT))
-        for c in range(self.n):
-            if loc[c] != self.location[c]:
-                if loc[c] not in self.conn[c]:
-                    raise RuntimeError(f"{self.names[c]}: no connector prepared at location {loc[c]} (x = {x[c]:.3f} m)")
-                if self.active[c] is not None:
-                    self._switch(mbs, c, False)
-                self.active[c] = self.conn[c][loc[c]]
-                self.location[c] = loc[c]
-                if self.in_contact[c]:
-                    self._switch(mbs, c, True)
-            elif self.has_cx and self.in_contact[c]:
-                self._switch(mbs, c, True)  # the travel speed may change
-            self._set_position(mbs, c, xi[c] if loc[c] >= 0 else None)
+        loc, xi, s, changed = ck.locate_beam3d(x, self.deck.x_nodes, self.deck.element_length, self.L, self.location)
+        for c in np.flatnonzero(changed).tolist():  # a wheel moved to another element or road (rare)
+            lc = int(loc[c])
+            if lc not in self.conn[c]:
+                raise RuntimeError(f"{self.names[c]}: no connector prepared at location {lc} (x = {x[c]:.3f} m)")
+            if self.active[c] is not None:
+                self._switch(mbs, c, False)
+            self.active[c] = self.conn[c][lc]
+            self.location[c] = lc
+            self._marker_of[c], self._cv_of[c], self._ch_of[c] = self.active[c][:3]
+            self._sent[c] = np.nan
+            if self.in_contact[c]:
+                self._switch(mbs, c, True)
+        self._xi = xi
+        self._N = shape.beam3d_weights(s)
+        if self.tracks is not None:
+            left, right = self.tracks
+            if left is right:
+                self.r = np.asarray(left.elevation(x), dtype=float)
+                self.r_slope = np.asarray(left.slope(x), dtype=float)
+            else:
+                self.r = np.where(self.right, right.elevation(x), left.elevation(x))
+                self.r_slope = np.where(self.right, right.slope(x), left.slope(x))
+        self._update(mbs, None)
 
-    def _set_position(self, mbs, c, xi):
-        """Move wheel c's road marker to the contact point (deck: local coordinate ``xi`` from the
-        element start; road: ``xi`` None, the global x) and set the slip offsets."""
-        m0, cv, ch, _ = self.active[c]
-        sx, sz = self.slip[c]
-        z = float(self.z_ref[c] + sz)
-        if xi is not None:
-            le = self.deck.element_length[self.location[c]]
-            mbs.SetMarkerParameter(m0, "localPosition", [float(xi - 0.5 * le), 0.0, z])
-        else:
-            mbs.SetMarkerParameter(m0, "localPosition", [float(self.x[c]), 0.0, z])
-        mbs.SetObjectParameter(cv, "offset", [float(sx), float(self.h[c]), 0.0])
-        if ch != cv:
-            mbs.SetObjectParameter(ch, "offset", [float(sx), 0.0, 0.0])
+    def _update(self, mbs, only) -> None:
+        """Deck-point combination, marker positions and changed spring offsets of all wheels
+        (``only``: indices of the wheels whose markers moved, e.g. by tyre slip)."""
+        ck = self._ck
+        z = self.z_ref + self.slip[:, 1]
+        ck.deck_weights_beam3d(self.x, self._xi, z, self.location, self._N, self.deck_base, self._ground,
+                               self.deck.element_length, self._didx, self._dw, self._dref, self._local)
+        set_mk = mbs.SetMarkerParameter
+        rows = range(self.n) if only is None else only
+        loc = self._local
+        for c in rows:
+            set_mk(int(self._marker_of[c]), "localPosition", [float(loc[c, 0]), 0.0, float(loc[c, 2])])
+        self._send_offsets(mbs)
 
-    # ------------------------------------------------------------------ forces
+    def _send_offsets(self, mbs) -> None:
+        ox, oy, dx, dy = self._ck.spring_offsets_beam3d(self.slip, self.r, self.r_slope, self.v, self._par, self._sent)
+        # split wheels: the vertical connector carries y, the horizontal x; otherwise one carries both
+        send_v = np.flatnonzero(np.where(self.split, dy, dx | dy))
+        send_h = np.flatnonzero(self.split & dx)
+        set_obj = mbs.SetObjectParameter
+        for c in send_v.tolist():
+            set_obj(int(self._cv_of[c]), "offset", [float(ox[c]), float(oy[c]), 0.0])
+        for c in send_h.tolist():
+            set_obj(int(self._ch_of[c]), "offset", [float(ox[c]), 0.0, 0.0])
+        self._sent[:, 0], self._sent[:, 1] = ox, oy
+
+    # ------------------------------------------------------------------ forces from the state
+    def kinematics(self, q=None, v=None, mbs=None) -> np.ndarray:
+        """(n, 8) per wheel, as if every wheel were in contact: vertical connector force f_y,
+        horizontal f_x, f_z (connector convention), tyre compression [m], elastic horizontal
+        forces (x, z), deck point z and the horizontal vehicle point's z [m]. ``q``, ``v``: the
+        extended state vectors (an appended zero), or read from ``mbs``."""
+        if q is None:
+            q, v = self._state(mbs)
+        geo = self.h + self.r
+        out = np.empty((self.n, 8))
+        self._ck.kinematics_beam3d(q, v, self._didx, self._dw, self._dref, self._vidx, self._vref, self._vloc, self._par,
+                                   self._sent, geo, out)
+        self._kin = out
+        return out
+
     def forces(self, mbs) -> np.ndarray:
         """Tyre forces f (n, 3) in the connector convention (0 for airborne wheels)."""
-        f = np.zeros((self.n, 3))
-        for c in range(self.n):
-            if self.in_contact[c]:
-                _, cv, ch, _ = self.active[c]
-                fv = mbs.GetObjectOutput(cv, _FORCE)
-                if ch == cv:
-                    f[c] = fv
-                else:
-                    fh = mbs.GetObjectOutput(ch, _FORCE)
-                    f[c] = (fh[0], fv[1], fh[2])
+        kin = self.kinematics(mbs=mbs)
+        f = np.stack([kin[:, 1], kin[:, 0], kin[:, 2]], axis=1)
+        f[~self.in_contact] = 0.0
         return f
 
     def normal_forces(self, mbs) -> np.ndarray:
-        N = np.zeros(self.n)
-        for c in np.flatnonzero(self.in_contact):
-            N[c] = -mbs.GetObjectOutput(self.active[c][1], _FORCE)[1]
-        return N
+        """Contact force (compression positive) [N] of the wheels in contact (0 for airborne)."""
+        return np.where(self.in_contact, -self.kinematics(mbs=mbs)[:, 0], 0.0)
 
     def penetration(self, mbs, c) -> float:
-        m0 = self.active[c][0]
-        p0 = mbs.GetMarkerOutput(m0, _POS)
-        p1 = mbs.GetMarkerOutput(self.wheels[c].contact_marker, _POS)
-        return float(self.h[c] - (p1[1] - p0[1]))
+        return float(self.kinematics(mbs=mbs)[c, 3])
 
     def contact_z(self, mbs) -> np.ndarray:
         """Absolute z of each tyre's contact point on the vehicle side [m]."""
-        return np.array([mbs.GetMarkerOutput(w.horizontal_marker, _POS)[2] for w in self.wheels])
+        return self.kinematics(mbs=mbs)[:, 7].copy()
 
     def deck_point_z(self, mbs) -> np.ndarray:
         """Lateral displacement of the road surface under each wheel [m]."""
-        out = np.zeros(self.n)
-        for c in range(self.n):
-            p0 = mbs.GetMarkerOutput(self.active[c][0], _POS)
-            out[c] = p0[2] - (self.z_ref[c] + self.slip[c, 1])
-        return out
+        return self.kinematics(mbs=mbs)[:, 6] - (self.z_ref + self.slip[:, 1])
 
     def post_newton(self, mbs) -> float:
-        f = self.forces(mbs)
-        N = -f[:, 1]
+        """Active-set update (lift-off, landing, tyre sliding); DISCONTINUOUS_REPEAT if anything switched."""
+        kin = self.kinematics(mbs=mbs)
         changed = False
         if self.unilateral:
-            lift = self.in_contact & (N < -TENSION_TOL * self.k[:, 1])
-            land = np.zeros(self.n, dtype=bool)
-            for c in np.flatnonzero(~self.in_contact):
-                land[c] = self.penetration(mbs, c) > PENETRATION_TOL
-            frozen = self.flips >= 2
-            lift &= ~frozen
-            land &= ~frozen
-            for c in np.flatnonzero(lift | land):
-                self.flips[c] += 1
-                self.in_contact[c] = bool(land[c])
-                self._switch(mbs, c, bool(land[c]))
-            self.lift_events += int(lift.sum())
-            self.switches += int(lift.sum() + land.sum())
-            changed = bool(lift.any() or land.any())
-        if self.iterate_slip and self._return_map(mbs, f, N):
+            lift, land = self._ck.active_set(-kin[:, 0], kin[:, 3], self.in_contact, self.flips, self.k[:, 1],
+                                             TENSION_TOL, PENETRATION_TOL)
+            sw = np.flatnonzero(lift | land)
+            if sw.size:
+                for c in sw.tolist():
+                    self.flips[c] += 1
+                    self.in_contact[c] = bool(land[c])
+                    self._switch(mbs, c, bool(land[c]))
+                self.lift_events += int(lift.sum())
+                self.switches += int(sw.size)
+                self.repeats["contact"] += 1
+                changed = True
+        if self.iterate_slip and self._return_map(mbs, kin):
+            self.repeats["tyre_slip"] += 1
             changed = True
         return DISCONTINUOUS_REPEAT if changed else 0.0
 
-    def _return_map(self, mbs, f, N) -> int:
+    def _return_map(self, mbs, kin) -> int:
         """Combined tyre friction |(F_x, F_z)| <= mu N: return mapping of the elastic horizontal force
-        (the damper part would make a repeated step overshoot again), :func:`~vbi_exudyn.engine.
-        plasticity.radial_scale`; returns the number of tyres that slid (their contact points moved)."""
-        lim = self.mu * np.maximum(N, 0.0)
-        near = self.in_contact & (np.hypot(f[:, 0], f[:, 2]) > 0.9 * lim)
-        cs = np.flatnonzero(near)
-        if not cs.size:
-            return 0
-        fh = np.empty((cs.size, 2))
-        for i, c in enumerate(cs):
-            m0, _, ch, _ = self.active[c]
-            p0 = np.asarray(mbs.GetMarkerOutput(m0, _POS))
-            p1 = np.asarray(mbs.GetMarkerOutput(self.wheels[c].horizontal_marker, _POS))
-            off = np.asarray(mbs.GetObjectParameter(ch, "offset"))
-            fh[i] = (self.k[c] * (p1 - p0 - off))[[0, 2]]
-        scale, over = radial_scale(fh, lim[cs], lim[cs] * (1.0 + FRICTION_TOL) + 1e-9 * self.k[cs, 0])
-        slid = 0
-        for i in np.flatnonzero(over):
-            c = cs[i]
-            m0 = self.active[c][0]
-            self.slip[c] += fh[i] * (1.0 - scale[i]) / self.k[c, [0, 2]]
-            xi = None
-            if self.location[c] >= 0:
-                xi = float(np.asarray(mbs.GetMarkerParameter(m0, "localPosition"))[0]) + 0.5 * self.deck.element_length[self.location[c]]
-            self._set_position(mbs, c, xi)
-            slid += 1
-        self.slide_events += slid
-        return slid
+        (the damper part would make a repeated step overshoot again),
+        :func:`~vbi_exudyn.engine.contact_kernels.tyre_return_mapping_circle`; returns the number of
+        tyres that slid (their contact points moved)."""
+        moved = self._ck.tyre_return_mapping_circle(kin, self._par, self.in_contact, self.slip, FRICTION_TOL)
+        slid = np.flatnonzero(moved)
+        if slid.size:
+            self._update(mbs, slid.tolist())
+            self.slide_events += int(slid.size)
+        return int(slid.size)
 
     def commit_slip(self, mbs) -> None:
         """PostStep: commit the tyre slip of the converged step (when steps are not iterated)."""
         if not self.iterate_slip:
-            f = self.forces(mbs)
-            self._return_map(mbs, f, -f[:, 1])
+            self._return_map(mbs, self.kinematics(mbs=mbs))

@@ -136,9 +136,12 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
         first, last = scenario.ground_groups[0], scenario.ground_groups[-1]
         contacts = ContactSet3D(mbs, deck=deck, approach=grounds[first], exit_=grounds[last], vehicles=vehicles,
                                 deck_length=L, duration=scenario.duration, dt=scenario.dt,
-                                unilateral=scenario.contact == "unilateral", iterate_slip=scenario.iterate_tyre_slip)
+                                unilateral=scenario.contact == "unilateral", iterate_slip=scenario.iterate_tyre_slip,
+                                roughness=scenario.roughness)
     mbs.Assemble()
     n = mbs.systemData.ODE2Size()
+    if contacts is not None:
+        contacts.finalize(mbs, n)
     deck.coord_index = np.array([mbs.systemData.GetNodeLTGODE2(nd)[0] for nd in deck.nodes], dtype=int)
     if sub is not None:
         sub.bind(mbs)

@@ -428,24 +428,36 @@ def tyre_return_mapping_circle(kin, par, in_contact, slip, friction_tol):
 
 
 @njit(cache=True)
-def spring_offsets_beam3d(slip, r, r_slope, vx, par, sent):
-    """Connector offsets (x, y) per wheel: tyre slip plus the longitudinal damper's travel-speed
-    force over k_x (c_x v / k_x, instead of a load pair), and wheel height plus roughness plus the
-    vertical damper's convective roughness term over k_y (c_y v r' / k_y); flags of the x and the
-    y offsets that differ from ``sent`` (NaN: never sent)."""
+def spring_offsets_beam3d(slip, r, r_slope, vx, par, split, cv_of, ch_of, sent):
+    """Connector offsets to send: (connector, offset x, offset y) of every offset that differs from
+    ``sent`` (NaN: never sent), which is updated. Offset x: tyre slip plus the longitudinal
+    damper's travel-speed force over k_x (c_x v / k_x, instead of a load pair); offset y: wheel
+    height plus roughness plus the vertical damper's convective roughness term over k_y
+    (c_y v r' / k_y). A wheel with unsprung mass (``split``) has y on its vertical connector and
+    x on its horizontal one; otherwise one connector carries both."""
     n = slip.shape[0]
-    ox = np.empty(n)
-    oy = np.empty(n)
-    dx = np.empty(n, np.bool_)
-    dy = np.empty(n, np.bool_)
+    conn = np.empty(2 * n, np.int64)
+    a = np.empty(2 * n)
+    b = np.empty(2 * n)
+    m = 0
     for c in range(n):
-        a = slip[c, 0] + par[c, CX3] * vx[c] / par[c, KX3]
-        b = par[c, H3] + r[c] + par[c, CY3] * vx[c] * r_slope[c] / par[c, KY3]
-        ox[c] = a
-        oy[c] = b
-        dx[c] = not (a == sent[c, 0])
-        dy[c] = not (b == sent[c, 1])
-    return ox, oy, dx, dy
+        ox = slip[c, 0] + par[c, CX3] * vx[c] / par[c, KX3]
+        oy = par[c, H3] + r[c] + par[c, CY3] * vx[c] * r_slope[c] / par[c, KY3]
+        dx = not (ox == sent[c, 0])
+        dy = not (oy == sent[c, 1])
+        if split[c]:
+            if dy:
+                conn[m], a[m], b[m] = cv_of[c], ox, oy
+                m += 1
+            if dx:
+                conn[m], a[m], b[m] = ch_of[c], ox, 0.0
+                m += 1
+        elif dx or dy:
+            conn[m], a[m], b[m] = cv_of[c], ox, oy
+            m += 1
+        sent[c, 0] = ox
+        sent[c, 1] = oy
+    return conn[:m], a[:m], b[:m]
 
 
 def warm_up_spatial() -> None:
@@ -467,5 +479,5 @@ def warm_up_spatial() -> None:
     deck_weights_beam3d(x, xi, x, loc, m2, np.zeros(2, np.int64), np.zeros((3, 3), np.int64), np.ones(1), didx, dw, m3, m3.copy())
     kinematics_beam3d(q, q, didx, dw, m3, vidx, v23, v23, par, m2, x, kin)
     tyre_return_mapping_circle(kin, par, b, m2, 1e-4)
-    spring_offsets_beam3d(m2, x, x, x, par, m2)
+    spring_offsets_beam3d(m2, x, x, x, par, b, i, i, m2)
     active_set(x, x, b, i, x, 1e-9, 1e-9)

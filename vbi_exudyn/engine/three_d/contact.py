@@ -61,6 +61,7 @@ PENETRATION_TOL = 1.0e-9
 FRICTION_TOL = 1.0e-4
 ROAD, ROAD_EXIT = -1, -3
 MARGIN = 1.0  # [m] of deck around each wheel's travel that gets connectors
+_ZERO = np.zeros(1)
 
 
 def wheel_tracks(roughness):
@@ -151,6 +152,9 @@ class ContactSet3D:
         self._cv_of = np.full(n, -1, dtype=int)
         self._ch_of = np.full(n, -1, dtype=int)
         self._sent = np.full((n, 2), np.nan)  # connector offsets (x, y) last sent (NaN: send again)
+        # kinematics of the converged state, set by a PostNewton that accepted the step and used by
+        # the PostStep read-outs (recorder); cleared when markers or offsets move
+        self._kin_final = None
         self._ready = False
 
     @staticmethod
@@ -222,10 +226,9 @@ class ContactSet3D:
         return np.array(idx, dtype=np.int64), ref[:3], loc
 
     def _state(self, mbs):
+        """Extended coordinates and velocities (an appended zero for fixed-ground indices)."""
         sd = mbs.systemData
-        q = np.append(sd.GetODE2Coordinates(), 0.0)
-        v = np.append(sd.GetODE2Coordinates_t(), 0.0)
-        return q, v
+        return np.concatenate((sd.GetODE2Coordinates(), _ZERO)), np.concatenate((sd.GetODE2Coordinates_t(), _ZERO))
 
     # ------------------------------------------------------------------ travel and placement
     def travel(self, t: float):
@@ -284,27 +287,23 @@ class ContactSet3D:
         """Deck-point combination, marker positions and changed spring offsets of all wheels
         (``only``: indices of the wheels whose markers moved, e.g. by tyre slip)."""
         ck = self._ck
+        self._kin_final = None
         z = self.z_ref + self.slip[:, 1]
         ck.deck_weights_beam3d(self.x, self._xi, z, self.location, self._N, self.deck_base, self._ground,
                                self.deck.element_length, self._didx, self._dw, self._dref, self._local)
         set_mk = mbs.SetMarkerParameter
-        rows = range(self.n) if only is None else only
-        loc = self._local
-        for c in rows:
-            set_mk(int(self._marker_of[c]), "localPosition", [float(loc[c, 0]), 0.0, float(loc[c, 2])])
+        rows = slice(None) if only is None else only
+        for m, a, b in zip(self._marker_of[rows].tolist(), self._local[rows, 0].tolist(), self._local[rows, 2].tolist()):
+            set_mk(m, "localPosition", [a, 0.0, b])  # the one per-step Exudyn call per wheel
         self._send_offsets(mbs)
 
     def _send_offsets(self, mbs) -> None:
-        ox, oy, dx, dy = self._ck.spring_offsets_beam3d(self.slip, self.r, self.r_slope, self.v, self._par, self._sent)
-        # split wheels: the vertical connector carries y, the horizontal x; otherwise one carries both
-        send_v = np.flatnonzero(np.where(self.split, dy, dx | dy))
-        send_h = np.flatnonzero(self.split & dx)
+        """Send the connector offsets that changed (:func:`~vbi_exudyn.engine.contact_kernels.spring_offsets_beam3d`)."""
+        conn, a, b = self._ck.spring_offsets_beam3d(self.slip, self.r, self.r_slope, self.v, self._par, self.split,
+                                                    self._cv_of, self._ch_of, self._sent)
         set_obj = mbs.SetObjectParameter
-        for c in send_v.tolist():
-            set_obj(int(self._cv_of[c]), "offset", [float(ox[c]), float(oy[c]), 0.0])
-        for c in send_h.tolist():
-            set_obj(int(self._ch_of[c]), "offset", [float(ox[c]), 0.0, 0.0])
-        self._sent[:, 0], self._sent[:, 1] = ox, oy
+        for cn, ax, by in zip(conn.tolist(), a.tolist(), b.tolist()):
+            set_obj(cn, "offset", [ax, by, 0.0])
 
     # ------------------------------------------------------------------ forces from the state
     def kinematics(self, q=None, v=None, mbs=None) -> np.ndarray:
@@ -321,27 +320,31 @@ class ContactSet3D:
         self._kin = out
         return out
 
+    def _final(self, mbs) -> np.ndarray:
+        """Kinematics of the current state: those of the accepting PostNewton if nothing moved since."""
+        return self._kin_final if self._kin_final is not None else self.kinematics(mbs=mbs)
+
     def forces(self, mbs) -> np.ndarray:
         """Tyre forces f (n, 3) in the connector convention (0 for airborne wheels)."""
-        kin = self.kinematics(mbs=mbs)
+        kin = self._final(mbs)
         f = np.stack([kin[:, 1], kin[:, 0], kin[:, 2]], axis=1)
         f[~self.in_contact] = 0.0
         return f
 
     def normal_forces(self, mbs) -> np.ndarray:
         """Contact force (compression positive) [N] of the wheels in contact (0 for airborne)."""
-        return np.where(self.in_contact, -self.kinematics(mbs=mbs)[:, 0], 0.0)
+        return np.where(self.in_contact, -self._final(mbs)[:, 0], 0.0)
 
     def penetration(self, mbs, c) -> float:
-        return float(self.kinematics(mbs=mbs)[c, 3])
+        return float(self._final(mbs)[c, 3])
 
     def contact_z(self, mbs) -> np.ndarray:
         """Absolute z of each tyre's contact point on the vehicle side [m]."""
-        return self.kinematics(mbs=mbs)[:, 7].copy()
+        return self._final(mbs)[:, 7].copy()
 
     def deck_point_z(self, mbs) -> np.ndarray:
         """Lateral displacement of the road surface under each wheel [m]."""
-        return self.kinematics(mbs=mbs)[:, 6] - (self.z_ref + self.slip[:, 1])
+        return self._final(mbs)[:, 6] - (self.z_ref + self.slip[:, 1])
 
     def post_newton(self, mbs) -> float:
         """Active-set update (lift-off, landing, tyre sliding); DISCONTINUOUS_REPEAT if anything switched."""
@@ -363,7 +366,11 @@ class ContactSet3D:
         if self.iterate_slip and self._return_map(mbs, kin):
             self.repeats["tyre_slip"] += 1
             changed = True
-        return DISCONTINUOUS_REPEAT if changed else 0.0
+        if changed:
+            self._kin_final = None
+            return DISCONTINUOUS_REPEAT
+        self._kin_final = kin
+        return 0.0
 
     def _return_map(self, mbs, kin) -> int:
         """Combined tyre friction |(F_x, F_z)| <= mu N: return mapping of the elastic horizontal force

@@ -55,6 +55,58 @@ SLIP_TOL = 1.0e-3
 SLIP_REPEAT_TOL = 1.0e-2
 
 
+def travel_tables(placements, offsets, deck_length: float, duration: float, dt: float):
+    """Contact x [m] and travel velocity [m/s] of every contact on the step grid (exact travel law),
+    for both dimensions: ``offsets[i]`` are the x offsets [m] from the front axle of vehicle i's
+    contacts (planar: one per axle, spatial: one per wheel). The grid reaches two steps beyond
+    the end (PreStep looks one step ahead, adaptive steps round).
+
+    Returns (x_table (n_steps, n), v_table (n_steps, n), offset (n,), vehicle_index (n,))."""
+    n_out = int(round(duration / dt)) + 3
+    t_grid = np.arange(n_out) * dt
+    x_tab, v_tab, off, vi = [], [], [], []
+    for iv, (p, offs) in enumerate(zip(placements, offsets)):
+        xf, vf = p.front_axle_x(t_grid, deck_length)
+        for o in offs:
+            x_tab.append(xf + o)
+            v_tab.append(vf)
+            off.append(o)
+            vi.append(iv)
+    x_table = np.array(x_tab).T.copy() if x_tab else np.zeros((n_out, 0))
+    v_table = np.array(v_tab).T.copy() if v_tab else np.zeros((n_out, 0))
+    return x_table, v_table, np.array(off), np.array(vi, dtype=int)
+
+
+def travel_at(t: float, dt: float, x_table, v_table, placements, vehicle_index, offset, deck_length: float):
+    """Contact x [m] and x-velocity [m/s] of every contact at time t: the table row on the step
+    grid, else the travel law (after a step reduction)."""
+    k = int(round(t / dt))
+    if abs(k * dt - t) <= 1e-9 * dt and k < len(x_table):
+        return x_table[k], v_table[k]
+    x = np.empty(offset.size)
+    vx = np.empty(offset.size)
+    tt = np.array([t])
+    for iv, p in enumerate(placements):
+        rows = vehicle_index == iv
+        xf, vf = p.front_axle_x(tt, deck_length)
+        x[rows] = xf[0] + offset[rows]
+        vx[rows] = vf[0]
+    return x, vx
+
+
+def reachable_elements(deck, x_track, margin: float, deck_length: float):
+    """Deck elements a contact travelling over ``x_track`` [m] can reach (within ``margin`` [m]),
+    and whether it uses the approach road (x < 0) and the exit road (x > L): the elements and
+    roads that get its (inactive) connectors, in both dimensions."""
+    lo, hi = x_track.min() - margin, x_track.max() + margin
+    elements = []
+    if hi >= 0.0 and lo <= deck_length:
+        e_lo, _ = deck.locate(np.array([max(lo, 0.0)]))
+        e_hi, _ = deck.locate(np.array([min(hi, deck_length)]))
+        elements = list(range(int(e_lo[0]), min(int(e_hi[0]), len(deck.elements) - 1) + 1))
+    return elements, bool(x_track.min() < 0.0), bool(x_track.max() > deck_length)
+
+
 class CamberedRoad:
     """Road elevation r(x) + c(x) [m] and slope: the roughness ``roughness`` (or None) on top of a
     deck camber c(x) = -w_dead(x) (Hermite interpolation of the dead-load deflection of the deck
@@ -107,28 +159,19 @@ class ContactSet:
         self.L = float(deck_length)
         self.unilateral = unilateral
         self.roughness = roughness
-        n_out = int(round(duration / dt)) + 3
-        # two steps beyond the end: PreStep looks one step ahead, adaptive steps round
-        t_grid = np.arange(n_out) * dt
         self.dt = dt
         rows = []
-        x_tab, v_tab = [], []
         for iv, bv in enumerate(vehicles):
             p = bv.placement
-            offs = axle_offsets(p)
-            xf, vf = p.front_axle_x(t_grid, self.L)
             for ia, (ax, ba) in enumerate(zip(p.vehicle.axles, bv.axles)):
-                rows.append(dict(iv=iv, ia=ia, axle=ax, built=ba, off=offs[ia], x=xf + offs[ia]))
-                x_tab.append(xf + offs[ia])
-                v_tab.append(vf)
-        # contact positions on the step grid (exact travel law); off-grid times are evaluated
-        self.x_table = np.array(x_tab).T.copy() if x_tab else np.zeros((n_out, 0))
-        self.v_table = np.array(v_tab).T.copy() if v_tab else np.zeros((n_out, 0))
+                rows.append(dict(iv=iv, ia=ia, axle=ax, built=ba))
+        self.x_table, self.v_table, self.offset, self.vehicle_index = travel_tables(
+            [bv.placement for bv in vehicles], [axle_offsets(bv.placement) for bv in vehicles], self.L, duration, dt)
+        for c, r in enumerate(rows):
+            r["x"] = self.x_table[:, c]
         self.n = len(rows)
         n = self.n
-        self.vehicle_index = np.array([r["iv"] for r in rows], dtype=int)
         self.axle_index = np.array([r["ia"] for r in rows], dtype=int)
-        self.offset = np.array([r["off"] for r in rows])
         self.ky = np.array([r["axle"].contact_stiffness for r in rows])
         self.cy = np.array([r["axle"].contact_damping for r in rows])
         self.kx = np.array([r["axle"].k_longitudinal for r in rows])
@@ -151,20 +194,16 @@ class ContactSet:
         self.has_explicit = bool(np.any(self.cy > 0) or np.any(self.cx > 0) or roughness is not None)
         # connectors per contact: dict element -> (marker, connector, load); ROAD -> road connector
         self.conn = []
-        ne = len(deck.elements)
         for r in rows:
             # joint shifts can move the material coordinate by the bearing displacement: keep a margin
-            x_lo, x_hi = r["x"].min() - JOINT_MARGIN, r["x"].max() + JOINT_MARGIN
+            elements, approach, exit_ = reachable_elements(deck, r["x"], JOINT_MARGIN, self.L)
             table = {}
-            if x_hi >= 0.0 and x_lo <= self.L:
-                e_lo, _ = deck.locate(np.array([max(x_lo, 0.0)]))
-                e_hi, _ = deck.locate(np.array([min(x_hi, self.L)]))
-                for e in range(int(e_lo[0]), min(int(e_hi[0]), ne - 1) + 1):
-                    m = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=deck.elements[e], localPosition=[0.0, 0.0, 0.0]))
-                    table[e] = self._add_connector(mbs, m, r)
-            if r["x"].min() < 0.0:
+            for e in elements:
+                m = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=deck.elements[e], localPosition=[0.0, 0.0, 0.0]))
+                table[e] = self._add_connector(mbs, m, r)
+            if approach:
                 table[ROAD] = self._add_connector(mbs, approach_ground.position_marker, r)
-            if r["x"].max() > self.L:
+            if exit_:
                 table[ROAD_EXIT] = self._add_connector(mbs, exit_ground.position_marker, r)
             self.conn.append(table)
         self.vehicle_load = [-1] * len(rows)  # no load pair: see the module docstring
@@ -237,21 +276,9 @@ class ContactSet:
 
     # ------------------------------------------------------------------ kinematics of travel
     def travel(self, t: float):
-        """Contact x [m] and x-velocity [m/s] of every wheel at time t."""
-        k = int(round(t / self.dt))
-        if abs(k * self.dt - t) <= 1e-9 * self.dt and k < len(self.x_table):
-            return self.x_table[k], self.v_table[k]
-        x = np.empty(self.n)
-        vx = np.empty(self.n)
-        tt = np.array([t])
-        k = 0
-        for bv in self.vehicles:
-            xf, vf = bv.placement.front_axle_x(tt, self.L)
-            na = len(bv.axles)
-            x[k:k + na] = xf[0] + self.offset[k:k + na]
-            vx[k:k + na] = vf[0]
-            k += na
-        return x, vx
+        """Contact x [m] and x-velocity [m/s] of every wheel at time t (:func:`travel_at`)."""
+        return travel_at(t, self.dt, self.x_table, self.v_table, [bv.placement for bv in self.vehicles],
+                         self.vehicle_index, self.offset, self.L)
 
     def place(self, mbs, t_next: float, q_ext: np.ndarray) -> None:
         """Move every contact to its position at ``t_next`` (called in PreStep and before statics)."""

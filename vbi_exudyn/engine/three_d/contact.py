@@ -51,6 +51,7 @@ import numpy as np
 
 from .. import shape
 from .._exu import eii
+from ..contact import reachable_elements, travel_at, travel_tables
 from ..hooks import DISCONTINUOUS_REPEAT
 from .deck import BuiltDeck3D, Ground3D
 from .vehicles import BuiltVehicle3D, axle_offsets
@@ -92,21 +93,13 @@ class ContactSet3D:
         self.dt = dt
         self.vehicles = vehicles
         self.tracks = wheel_tracks(roughness)
-        n_out = int(round(duration / dt)) + 3
-        t_grid = np.arange(n_out) * dt
-        rows = []
-        for iv, bv in enumerate(vehicles):
-            p = bv.placement
-            offs = axle_offsets(p)
-            xf, vf = p.front_axle_x(t_grid, self.L)
-            for w in bv.wheels:
-                rows.append(dict(iv=iv, w=w, off=offs[w.axle], x=xf + offs[w.axle], v=vf))
+        rows = [dict(iv=iv, w=w) for iv, bv in enumerate(vehicles) for w in bv.wheels]
+        offs = [axle_offsets(bv.placement) for bv in vehicles]
+        self.x_table, self.v_table, self.offset, self.vehicle_index = travel_tables(
+            [bv.placement for bv in vehicles], [[o[w.axle] for w in bv.wheels] for o, bv in zip(offs, vehicles)],
+            self.L, duration, dt)
         self.n = n = len(rows)
-        self.x_table = np.array([r["x"] for r in rows]).T.copy() if rows else np.zeros((n_out, 0))
-        self.v_table = np.array([r["v"] for r in rows]).T.copy() if rows else np.zeros((n_out, 0))
-        self.offset = np.array([r["off"] for r in rows])
         self.wheels = [r["w"] for r in rows]
-        self.vehicle_index = np.array([r["iv"] for r in rows], dtype=int)
         self.names = [f"vehicle/{vehicles[r['iv']].name}/{r['w'].label}" for r in rows]
         self.k = np.array([w.k for w in self.wheels], dtype=float).reshape(n, 3)
         self.c = np.array([w.c for w in self.wheels], dtype=float).reshape(n, 3)
@@ -118,18 +111,14 @@ class ContactSet3D:
         self.cx = self.c[:, 0].copy()
         self.slip = np.zeros((n, 2))  # committed tyre slip (x, z) [m]
         self.conn = []
-        ne = len(deck.elements)
-        for r in rows:
+        for c, r in enumerate(rows):
             w = r["w"]
             table = {}
-            lo, hi = r["x"].min() - MARGIN, r["x"].max() + MARGIN
-            if hi >= 0.0 and lo <= self.L:
-                e_lo, _ = deck.locate(np.array([max(lo, 0.0)]))
-                e_hi, _ = deck.locate(np.array([min(hi, self.L)]))
-                for e in range(int(e_lo[0]), min(int(e_hi[0]), ne - 1) + 1):
-                    m = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=deck.elements[e], localPosition=[0.0, 0.0, w.z_ref])))
-                    table[e] = (m,) + self._connectors(mbs, m, w) + (-1,)
-            for code, gr, used in ((ROAD, approach, r["x"].min() < 0.0), (ROAD_EXIT, exit_, r["x"].max() > self.L)):
+            elements, on_approach, on_exit = reachable_elements(deck, self.x_table[:, c], MARGIN, self.L)
+            for e in elements:
+                m = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=deck.elements[e], localPosition=[0.0, 0.0, w.z_ref])))
+                table[e] = (m,) + self._connectors(mbs, m, w) + (-1,)
+            for code, gr, used in ((ROAD, approach, on_approach), (ROAD_EXIT, exit_, on_exit)):
                 if used:
                     # a moving marker on the ground body, like on the deck (a fixed marker with a moving
                     # spring offset made Newton stagnate for wheels with unsprung mass, measured)
@@ -232,17 +221,10 @@ class ContactSet3D:
 
     # ------------------------------------------------------------------ travel and placement
     def travel(self, t: float):
-        """Contact x [m] and travel velocity [m/s] of every wheel at time t."""
-        k = int(round(t / self.dt))
-        if abs(k * self.dt - t) <= 1e-9 * self.dt and k < len(self.x_table):
-            return self.x_table[k], self.v_table[k]
-        x, v = np.empty(self.n), np.empty(self.n)
-        tt = np.array([t])
-        for iv, bv in enumerate(self.vehicles):
-            rows = self.vehicle_index == iv
-            xf, vf = bv.placement.front_axle_x(tt, self.L)
-            x[rows], v[rows] = xf[0] + self.offset[rows], vf[0]
-        return x, v
+        """Contact x [m] and travel velocity [m/s] of every wheel at time t
+        (:func:`vbi_exudyn.engine.contact.travel_at`)."""
+        return travel_at(t, self.dt, self.x_table, self.v_table, [bv.placement for bv in self.vehicles],
+                         self.vehicle_index, self.offset, self.L)
 
     def _switch(self, mbs, c, on: bool):
         _, cv, ch, _ = self.active[c]

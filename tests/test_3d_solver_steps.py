@@ -16,7 +16,8 @@ import pytest
 
 import vbi_exudyn as vx
 from vbi_exudyn.engine.output_grid import SolverWarning
-from vbi_exudyn.engine.three_d.model import compile_scenario_3d, newton_abs_tol_3d
+from vbi_exudyn.engine.model import compile_scenario
+from vbi_exudyn.engine.three_d.model import newton_abs_tol_3d
 
 from test_3d_ground import DECK, L, _burst  # the same deck and burst as the incidence test
 
@@ -24,8 +25,8 @@ H1, H2, V = _burst(2.0, 3.0, name="h1"), _burst(1.3, 2.0, name="h2"), _burst(4.0
 
 
 def _scenario():
-    ex = vx.Excitation3D.uniform(longitudinal=H1, transverse=H2, vertical=V, incidence_deg=30.0)
-    return vx.Scenario3D(deck=vx.Deck3DSpec(spans=(L,), elements_per_span=4, **DECK), duration=1.0, dt=5e-3,
+    ex = vx.Excitation.uniform(longitudinal=H1, transverse=H2, vertical=V, incidence_deg=30.0)
+    return vx.Scenario(deck=vx.DeckSpec(space="spatial", spans=(L,), elements_per_span=4, **DECK), duration=1.0, dt=5e-3,
                          excitation=ex, deck_self_weight=False, name="burst3d")
 
 
@@ -39,7 +40,7 @@ def test_unloaded_3d_deck_runs_at_the_requested_step():
     assert newton_abs_tol_3d(sc) == pytest.approx(1e-13 * DECK["EA"])  # EA dominates the weight here
     with warnings.catch_warnings():
         warnings.simplefilter("error", SolverWarning)
-        res = vx.simulate_3d(sc)
+        res = vx.simulate(sc)
     assert res.complete
     s = res.meta["solver"]
     assert s["step_reductions"] == 0 and s["interpolated_samples"] == 0 and s["min_step"] == sc.dt
@@ -50,8 +51,8 @@ def test_unloaded_3d_deck_runs_at_the_requested_step():
 
 def test_3d_step_reductions_warn_and_keep_the_output_grid_uniform():
     sc = _scenario()
-    ref = vx.simulate_3d(sc)
-    m = compile_scenario_3d(sc)
+    ref = vx.simulate(sc)
+    m = compile_scenario(sc)
     m._settings.timeIntegration.newton.absoluteTolerance = 1e-6  # the former fixed tolerance
     with pytest.warns(SolverWarning, match="reduced the time step"):
         res = m.run()
@@ -61,23 +62,30 @@ def test_3d_step_reductions_warn_and_keep_the_output_grid_uniform():
     assert res.meta["steps"] > sc.n_steps  # the sub-steps happened ...
     _uniform(res, sc)  # ... and the output is on the requested grid
     np.testing.assert_allclose(res.time, ref.time, rtol=0, atol=1e-12)
-    # grid samples a step jumped over are interpolated linearly: the ground displacement is then
-    # within h^2/8 max|a| of the record (measured 1.1e-5 m against the bound 1.1e-5 m + 1 %)
+    # the ground driver (engine/ground_motion.py, as planar) follows the record's acceleration on the
+    # sub-steps too (the table's, linear between grid points), and grid samples a step jumped over
+    # are interpolated linearly: ground acceleration within 2e-3 of max|a| of the record (measured
+    # 8.2e-4; 2.8e-5 without reductions: the start-up correction); the ground displacement is the
+    # sub-stepped integrator's double integral of the record, within h^2 max|a| of the exact one
+    # (measured 0.42 h^2 max|a| = 3.8e-5 m; 0.08 h^2 max|a| without reductions)
     t = res.time
     c, sn = math.cos(math.radians(30.0)), math.sin(math.radians(30.0))
     ux = c * H1.at(t).disp - sn * H2.at(t).disp
+    ax = c * H1.at(t).acc - sn * H2.at(t).acc
     a_max = np.abs(c * H1.acc - sn * H2.acc).max()
-    assert np.abs(res["ground/default/ux"] - ux).max() <= 1.01 * sc.dt ** 2 / 8 * a_max
+    assert np.abs(res["ground/default/ax"] - ax).max() <= 2e-3 * a_max
+    assert np.abs(res["ground/default/ux"] - ux).max() <= sc.dt ** 2 * a_max
     # and the deck response matches the run without reductions (max difference / peak, measured:
-    # ux 2.8e-4, uz 1.3e-4, uy 2.2e-3 -- the small vertical response, where the tolerances differ most)
-    for ch, tol in (("deck/x=15/ux", 1e-3), ("deck/x=15/uz", 1e-3), ("deck/x=15/uy", 5e-3)):
+    # ux 7.7e-4, uz 4.0e-4, uy 5.5e-3 -- the small vertical response; the absolute displacements
+    # carry the ground's O(h^2) difference between the sub-stepped and the full-step run)
+    for ch, tol in (("deck/x=15/ux", 2e-3), ("deck/x=15/uz", 1e-3), ("deck/x=15/uy", 1.5e-2)):
         err = np.abs(res[ch] - ref[ch]).max() / np.abs(ref[ch]).max()
         assert err < tol, (ch, err)
 
 
 def test_3d_solver_failure_names_time_reason_and_item():
     # Newton tolerances no step can meet (1e-30): Exudyn halves the first step to its minimum and stops
-    m = compile_scenario_3d(_scenario())
+    m = compile_scenario(_scenario())
     nt = m._settings.timeIntegration.newton
     nt.absoluteTolerance = nt.relativeTolerance = 1e-30
     with pytest.raises(vx.SolveError) as e:

@@ -4,6 +4,8 @@ and the kernels' tyre forces vs Exudyn's own connector forces.
 
 All scenarios come from :func:`scenario` (one place to migrate to the one spec of issue 12).
 """
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -33,34 +35,31 @@ def profile(seed=3):
 def scenario(space, roughness=None, *, lane_offset=0.0, unsprung=True, transverse=None, duration=T, name="rough"):
     """The one scenario builder of this file: a single stiff span, the truck of test_3d_vs_2d
     (horizontal tyre forces at the centre of mass as in 2D) entering at 0.3 s at 60 km/h.
-    ``space``: 'planar' (Scenario, the truck as an axle pair) or 'spatial' (Scenario3D, a left and
-    a right wheel per axle, track width 2 m); ``lane_offset`` [m]: lane eccentricity (spatial);
-    ``unsprung=False`` adds a second vehicle without unsprung masses (spatial);
-    ``transverse``: a transverse ground motion (spatial)."""
+    ``space``: 'planar' (the truck as an axle pair) or 'spatial' (the same description plus its
+    spatial-only fields: a left and a right wheel per axle, track width 2 m, wheel centres at the
+    centre of mass height); ``lane_offset`` [m]: lane eccentricity (spatial); ``unsprung=False``
+    adds a second vehicle without unsprung masses (spatial); ``transverse``: a transverse ground
+    motion (spatial)."""
     sp = vx.SpeedProfile.constant(SPEED)
-    if space == "planar":
-        deck = vx.DeckSpec(spans=(SPAN,), **DECK)
-        veh = (vx.VehiclePlacement(vehicle=vx.half_car(name="t", **TRUCK), entry_time=0.3, speed=sp),)
-        return vx.Scenario(deck=deck, vehicles=veh, duration=duration, dt=DT, roughness=roughness, name=name,
-                           deck_self_weight=False)
-    d = dict(DECK)
-    deck = vx.Deck3DSpec(spans=(SPAN,), EI_vertical=d.pop("EI"), EI_lateral=5 * 2.0e12, GJ=8e10, torsional_inertia=1.2e5,
-                         width=12.0, lanes=(vx.Lane(name="C", offset_z=lane_offset),), **d)
-
-    def v3(base, **kw):
-        return vx.Vehicle3DSpec(base=base, track_width=2.0, cog_height=1.0, roll_inertia=1.2e4, yaw_inertia=4.5e4,
-                                k_lateral=5e5, c_lateral=5e3, **kw)
-
-    veh = [vx.VehiclePlacement3D(vehicle=v3(vx.half_car(name="t", **TRUCK), horizontal_force_height=1.0, wheel_radius=1.0), lane="C",
-                                 entry_time=0.3, speed=sp)]
-    if not unsprung:
-        car = vx.half_car(name="c", body_mass=1500.0, pitch_inertia=2.5e3, a_front=1.2, a_rear=1.4,
-                          k_suspension=(3.0e5, 3.0e5), c_suspension=(3.0e3, 3.0e3), unsprung_mass=(0.0, 0.0),
-                          k_tyre=(2.0e6, 2.0e6), k_longitudinal=1.0e6, c_longitudinal=2.0e3)
-        veh.append(vx.VehiclePlacement3D(vehicle=v3(car), lane="C", entry_time=0.6, speed=sp))
-    ex = vx.Excitation3D.uniform(transverse=transverse) if transverse is not None else None
-    return vx.Scenario3D(deck=deck, vehicles=tuple(veh), duration=duration, dt=DT, roughness=roughness, excitation=ex,
-                         name=name, deck_self_weight=False)
+    deck = vx.DeckSpec(spans=(SPAN,), **DECK)
+    veh = [vx.VehiclePlacement(vehicle=vx.half_car(name="t", **TRUCK), entry_time=0.3, speed=sp)]
+    ex = None
+    if space == "spatial":
+        deck = dataclasses.replace(deck, space="spatial", EI_lateral=5 * 2.0e12, GJ=8e10, torsional_inertia=1.2e5,
+                                   width=12.0, lanes=(vx.Lane(name="C", offset_z=lane_offset),))
+        spatial = dict(track_width=2.0, cog_height=1.0, roll_inertia=1.2e4, yaw_inertia=4.5e4, k_lateral=5e5,
+                       c_lateral=5e3)
+        veh = [dataclasses.replace(veh[0], lane="C", vehicle=veh[0].vehicle.replace(
+            horizontal_force_height=1.0, wheel_radius=1.0, **spatial))]
+        if not unsprung:
+            car = vx.half_car(name="c", body_mass=1500.0, pitch_inertia=2.5e3, a_front=1.2, a_rear=1.4,
+                              k_suspension=(3.0e5, 3.0e5), c_suspension=(3.0e3, 3.0e3), unsprung_mass=(0.0, 0.0),
+                              k_tyre=(2.0e6, 2.0e6), k_longitudinal=1.0e6, c_longitudinal=2.0e3)
+            veh.append(vx.VehiclePlacement(vehicle=car.replace(**spatial), lane="C", entry_time=0.6, speed=sp))
+        if transverse is not None:
+            ex = vx.Excitation.uniform(transverse=transverse)
+    return vx.Scenario(deck=deck, vehicles=tuple(veh), duration=duration, dt=DT, roughness=roughness, excitation=ex,
+                       name=name, deck_self_weight=False)
 
 
 def _dyn(a):
@@ -76,8 +75,8 @@ def _dev(ref, b):
 def crossings():
     r = profile()
     return {"planar": vx.simulate(scenario("planar", r)),
-            "spatial": vx.simulate_3d(scenario("spatial", r)),
-            "left_only": vx.simulate_3d(scenario("spatial", (r, r.scaled(0.0))))}
+            "spatial": vx.simulate(scenario("spatial", r)),
+            "left_only": vx.simulate(scenario("spatial", (r, r.scaled(0.0))))}
 
 
 def test_roughness_crossing_spatial_vs_planar(crossings):
@@ -131,12 +130,11 @@ def test_kernel_forces_are_the_connector_forces():
     the peak force (59 kN; lateral tyre forces up to 10 kN, body roll 7e-3 rad, deck torsion
     3.3e-5 rad); tolerance 1e-12."""
     from vbi_exudyn.engine._exu import exu
-    from vbi_exudyn.engine.three_d.model import compile_scenario_3d
     from vbi_exudyn.records import default_record
 
     r = profile()
     gz = default_record("horizontal").scaled(2.0)
-    model = compile_scenario_3d(scenario("spatial", (r, r.shifted(1.3)), lane_offset=2.5, unsprung=False, transverse=gz,
+    model = vx.compile_scenario(scenario("spatial", (r, r.shifted(1.3)), lane_offset=2.5, unsprung=False, transverse=gz,
                                          duration=1.6))
     mbs, cs = model._mbs, model._contacts
     force = exu.OutputVariableType.Force
@@ -178,3 +176,9 @@ def test_bad_roughness_names_the_field(bad):
     with pytest.raises(SpecError) as e:
         scenario("spatial", bad, duration=0.1)
     assert "roughness" in str(e.value)
+
+
+def test_a_pair_of_tracks_is_spatial_only():
+    with pytest.raises(SpecError) as e:
+        scenario("planar", (profile(), profile(4)), duration=0.1)
+    assert "roughness" in str(e.value) and "spatial" in str(e.value)

@@ -27,8 +27,11 @@ from .metrics import VALIDITY_COLUMNS, validity_columns
 from .store import StudyStore, atomic_write_bytes, jsonable
 
 #: channels stored per run by default (the rest is kept only as min/max/absmax in the summary)
+#: channels stored per run by default; the spatial-only patterns (vbi_exudyn.schema: the transverse
+#: hinge, z displacements) match nothing in a planar run
 DEFAULT_CHANNELS = ("pier/*/top/ux_rel", "pier/*/hinge/rotation", "pier/*/hinge/moment", "bearing/*/ux_rel",
-                    "ground/*/ax")
+                    "ground/*/ax", "pier/*/top/uz_rel", "pier/*/hinge_transverse/rotation",
+                    "pier/*/hinge_transverse/moment", "bearing/*/uz_rel", "ground/*/az")
 EXECUTORS = ("local", "dask")
 RESERVED_COLUMNS = ("key", "status", "wall_time", "error") + VALIDITY_COLUMNS
 
@@ -175,7 +178,7 @@ def _scalar(name: str, value):
 
 def execute_run(build, summarize, key: str, params: dict, channels: Optional[Sequence[str]]) -> dict:
     """Build, simulate and summarize one run (in a worker process); never raises for run errors."""
-    from .. import simulate  # dispatches Scenario (2D) and Scenario3D
+    from .. import simulate  # planar and spatial scenarios
 
     t0 = time.perf_counter()
     out = {"key": key, "status": "failed", "metrics": {}, "error": None, "payload": None, "pid": os.getpid()}

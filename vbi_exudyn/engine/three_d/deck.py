@@ -17,13 +17,13 @@ cross-section shear mode.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List
+from typing import Dict, List, Optional
 
 import numpy as np
 
 from .. import shape
 from .._exu import eii, exu
-from ...specs.three_d import Deck3DSpec
+from ...specs.deck import DeckSpec
 from .._exu import add_object as _add
 
 NODE_DOFS = 9
@@ -51,10 +51,10 @@ class BuiltDeck3D:
         return np.stack([e, e + 1], axis=1), shape.beam3d_weights(xi / self.element_length[e])
 
 
-def section(deck: Deck3DSpec) -> "exu.BeamSection":
+def section(deck: DeckSpec) -> "exu.BeamSection":
     sec = exu.BeamSection()
     GA = deck.shear_stiffness
-    K = np.diag([deck.EA, GA, GA, deck.GJ, deck.EI_lateral, deck.EI_vertical])
+    K = np.diag([deck.EA, GA, GA, deck.GJ, deck.EI_lateral, deck.EI])
     sec.stiffnessMatrix = K
     sec.dampingMatrix = deck.stiffness_damping_coefficient * K
     sec.inertia = np.diag([0.0, 0.5 * deck.torsional_inertia, 0.5 * deck.torsional_inertia])
@@ -62,7 +62,7 @@ def section(deck: Deck3DSpec) -> "exu.BeamSection":
     return sec
 
 
-def build_deck_3d(mbs, deck: Deck3DSpec, *, gravity: float, self_weight: bool) -> BuiltDeck3D:
+def build_deck_3d(mbs, deck: DeckSpec, *, gravity: float, self_weight: bool) -> BuiltDeck3D:
     xs = [0.0]
     support_nodes = [0]
     for span in deck.spans:
@@ -110,6 +110,22 @@ class Ground3D:
         return bool(self.drives)
 
 
+def ground_keys_3d(scenario) -> List[str]:
+    """Ground-node key of every support line of a 3D scenario: its group, or ``<group>@<line>``
+    under wave passage (as the planar engine, :func:`vbi_exudyn.engine.ground_motion.ground_keys`)."""
+    from ..ground_motion import ground_keys
+
+    ex = scenario.excitation
+    return ground_keys(scenario.ground_groups, getattr(ex, "wave_speed", None) if ex is not None else None)
+
+
+def build_grounds_3d(mbs, scenario, *, fixed_node: int) -> Dict[str, Ground3D]:
+    """One ground node per key of :func:`ground_keys_3d` (moving iff the scenario has an excitation;
+    its x, y, z are driven by :class:`~vbi_exudyn.engine.ground_motion.GroundDriver`)."""
+    moving = scenario.excitation is not None
+    return {k: build_ground_3d(mbs, moving=moving, fixed_node=fixed_node) for k in sorted(set(ground_keys_3d(scenario)))}
+
+
 def build_ground_3d(mbs, *, moving: bool, fixed_node: int) -> Ground3D:
     if not moving:
         return Ground3D(node=fixed_node, coord_markers=[int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=fixed_node, coordinate=c)))
@@ -136,13 +152,15 @@ class CoreSupports:
     constraint: Dict[str, Dict[str, bool]]
 
 
-def build_core_supports(mbs, deck: Deck3DSpec, bd: BuiltDeck3D, grounds: Dict[str, Ground3D], fixed_node: int) -> CoreSupports:
-    """Bearings on the deck axis at each support line (x, y, z per the specs) and a torsion fork."""
+def build_core_supports(mbs, deck: DeckSpec, bd: BuiltDeck3D, grounds: Dict[str, Ground3D], fixed_node: int,
+                        keys: Optional[List[str]] = None) -> CoreSupports:
+    """Bearings on the deck axis at each support line (x, y, z per the specs) and a torsion fork;
+    ``keys``: the ground key of every line (:func:`ground_keys_3d`; default: its group)."""
     fixed_c = [int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=fixed_node, coordinate=0)))]
     conns, cons, gl = {}, {}, []
-    for i, (s, tr, name) in enumerate(zip(deck.supports, deck.transverse, deck.support_names)):
+    for i, (s, name) in enumerate(zip(deck.supports, deck.support_names)):
         nd = bd.nodes[bd.support_nodes[i]]
-        g = grounds[s.ground]
+        g = grounds[keys[i] if keys is not None else s.ground]
         gl.append(g)
         dm = [int(mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=nd, coordinate=c))) for c in range(NODE_DOFS)]
         c, k = {}, {}
@@ -158,11 +176,12 @@ def build_core_supports(mbs, deck: Deck3DSpec, bd: BuiltDeck3D, grounds: Dict[st
                                   stiffness=s.ky, damping=s.cy), False
         else:
             c["y"], k["y"] = _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[g.coord_markers[1], dm[1]]), True
-        if tr.kind == "fixed":
+        if s.transverse_kind == "fixed":
             c["z"], k["z"] = _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[g.coord_markers[2], dm[2]]), True
-        elif tr.kind == "spring":
+        elif s.transverse_kind == "spring":
+            kz, cz = s.transverse_spring
             c["z"], k["z"] = _add(mbs, eii.ObjectConnectorCoordinateSpringDamper, markerNumbers=[g.coord_markers[2], dm[2]],
-                                  stiffness=tr.kz, damping=tr.cz), False
+                                  stiffness=kz, damping=cz), False
         # torsion fork: the ground does not rotate, so both cross-section coordinates are tied to 0
         c["fork_y"] = _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_c[0], dm[RYZ]])
         c["fork_z"] = _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_c[0], dm[RZY]])

@@ -1,4 +1,5 @@
-"""Compile a Scenario3D into a fresh Exudyn system and run it (the 3D counterpart of engine/model.py)."""
+"""Compile a spatial Scenario (``DeckSpec(space='spatial')``) into a fresh Exudyn system and run it
+(reached through :func:`vbi_exudyn.engine.model.compile_scenario`, which dispatches on ``scenario.space``)."""
 from __future__ import annotations
 
 import time as _time
@@ -11,13 +12,15 @@ from .._exu import eii, exu, new_system, simulation_settings
 from ..hooks import StepHooks
 from ..output_grid import OutputGrid, solver_meta
 from ..recorder import Recorder
+from ..result_meta import bearing_meta, pier_meta, trapezoidal_work
 from ...errors import SolveError, SpecError
 from ...results import Results
-from ...specs.three_d import Scenario3D
+from ...specs.scenario import Scenario
 from ..model import Modes
 from . import modal
 from .contact import ContactSet3D
-from .deck import RYZ, RZY, BuiltDeck3D, CoreSupports, Ground3D, build_core_supports, build_deck_3d, build_ground_3d
+from .deck import (RYZ, RZY, BuiltDeck3D, CoreSupports, Ground3D, build_core_supports, build_deck_3d, build_grounds_3d,
+                   ground_keys_3d)
 from .vehicles import BuiltVehicle3D, build_vehicle_3d
 
 _FORCE = exu.OutputVariableType.Force
@@ -29,7 +32,7 @@ _FORCE = exu.OutputVariableType.Force
 MIN_ABS_TOL = 1.0e-6
 
 
-def newton_abs_tol_3d(scenario: Scenario3D) -> float:
+def newton_abs_tol_3d(scenario: Scenario) -> float:
     """Newton's absolute tolerance [N] of a 3D run, scaled to the model's forces as in 2D
     (:func:`vbi_exudyn.engine.model.newton_tolerances`): ``max(solver.newton_abs_tol, MIN_ABS_TOL,
     ABS_TOL_PER_FORCE * F)`` with F = max(deck EA, weight of deck and vehicles, g = 9.81 m/s^2 when
@@ -51,10 +54,10 @@ def _fmt_x(x: float) -> str:
 
 
 @dataclass
-class CompiledModel3D:
+class CompiledSpatialModel:
     """A built 3D Exudyn system for one scenario; run it once with :meth:`run`."""
 
-    scenario: Scenario3D
+    scenario: Scenario
     _sc: object = field(repr=False)
     _mbs: object = field(repr=False)
     _deck: BuiltDeck3D = field(repr=False)
@@ -70,6 +73,7 @@ class CompiledModel3D:
     static_wheel_loads: dict = field(default_factory=dict)
     _static_q: np.ndarray = None
     _ran: bool = False
+    _bearing_histories: Optional[dict] = field(default=None, repr=False)
 
     @property
     def channel_names(self) -> List[str]:
@@ -101,30 +105,41 @@ class CompiledModel3D:
     def run(self, *, progress=None) -> Results:
         """Integrate; ``progress``: optional callable ``progress(t)`` after every converged step."""
         if self._ran:
-            raise RuntimeError("a CompiledModel3D runs once; compile the scenario again for a new run")
+            raise RuntimeError("a CompiledSpatialModel runs once; compile the scenario again for a new run")
         self._ran = True
         return _run(self, progress=progress)
 
 
-def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
-    """Build a fresh Exudyn system for ``scenario`` and solve the static gravity stage."""
-    if not isinstance(scenario, Scenario3D):
-        raise SpecError("scenario", scenario, "must be a Scenario3D")
+#: Scenario features the spatial model does not build yet: (field, is it given?)
+_PLANAR_ONLY = (("moving_forces", lambda sc: bool(sc.moving_forces)), ("point_masses", lambda sc: bool(sc.point_masses)),
+                ("ground_displacement", lambda sc: sc.ground_displacement is not None),
+                ("damping", lambda sc: sc.damping is not None), ("outputs.energy", lambda sc: sc.outputs.energy))
+
+
+def compile_spatial(scenario: Scenario) -> CompiledSpatialModel:
+    """Build a fresh Exudyn system for the spatial ``scenario`` and solve the static gravity stage."""
+    if not isinstance(scenario, Scenario) or scenario.space != "spatial":
+        raise SpecError("scenario", scenario, "must be a Scenario with a spatial deck")
+    for f, given in _PLANAR_ONLY:
+        if given(scenario):
+            value = scenario
+            for part in f.split("."):
+                value = getattr(value, part)
+            raise SpecError(f"scenario.{f}", value, "is not built in a spatial model yet (planar only)")
     sc, mbs = new_system()
     hooks = StepHooks()
     d = scenario.deck
-    moving = scenario.excitation is not None
     fixed = int(mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0], visualization=eii.VNodePointGround(show=False))))
     deck = build_deck_3d(mbs, d, gravity=scenario.gravity, self_weight=scenario.deck_self_weight)
-    group_names = sorted(set(scenario.ground_groups))
-    grounds = {g: build_ground_3d(mbs, moving=moving, fixed_node=fixed) for g in group_names}
+    keys = ground_keys_3d(scenario)  # ground node of every support line (one per line under wave passage)
+    grounds = build_grounds_3d(mbs, scenario, fixed_node=fixed)
     sub = None
     supports = None
-    if scenario.substructure is not None:
+    if d.has_substructure:
         from .integration import build_substructure_for
         sub = build_substructure_for(mbs, scenario, deck, grounds, hooks)
     else:
-        supports = build_core_supports(mbs, d, deck, grounds, fixed)
+        supports = build_core_supports(mbs, d, deck, grounds, fixed, keys)
     L = d.length
     vehicles = []
     for p in scenario.vehicles:
@@ -133,7 +148,7 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
                                          gravity=scenario.gravity))
     contacts = None
     if vehicles:
-        first, last = scenario.ground_groups[0], scenario.ground_groups[-1]
+        first, last = keys[0], keys[-1]
         contacts = ContactSet3D(mbs, deck=deck, approach=grounds[first], exit_=grounds[last], vehicles=vehicles,
                                 deck_length=L, duration=scenario.duration, dt=scenario.dt,
                                 unilateral=scenario.contact == "unilateral", iterate_slip=scenario.iterate_tyre_slip,
@@ -152,7 +167,7 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
     # the run starts from the static equilibrium (zero accelerations); computing them would need the
     # singular mass matrix of the massless cross-section coordinates (Exudyn warns and uses zero)
     settings.timeIntegration.generalizedAlpha.computeInitialAccelerations = False
-    model = CompiledModel3D(scenario=scenario, _sc=sc, _mbs=mbs, _deck=deck, _grounds=grounds, _supports=supports,
+    model = CompiledSpatialModel(scenario=scenario, _sc=sc, _mbs=mbs, _deck=deck, _grounds=grounds, _supports=supports,
                             _sub=sub, _vehicles=vehicles, _contacts=contacts, _hooks=hooks, _recorder=None,
                             _settings=settings, n_coordinates=n)
     _static_stage(model)
@@ -160,7 +175,7 @@ def compile_scenario_3d(scenario: Scenario3D) -> CompiledModel3D:
     return model
 
 
-def _static_stage(model: CompiledModel3D) -> None:
+def _static_stage(model: CompiledSpatialModel) -> None:
     mbs = model._mbs
     n = model.n_coordinates
     sc = model.scenario
@@ -200,21 +215,37 @@ def _static_stage(model: CompiledModel3D) -> None:
     model._static_q = q
 
 
-def _ground_drivers(model: CompiledModel3D):
+def _ground_drivers(model: CompiledSpatialModel):
+    """The ground driver of the moving ground nodes (the planar engine's
+    :class:`~vbi_exudyn.engine.ground_motion.GroundDriver`, 3 components per node) and the peak
+    start-up correction [m/s²] per ground channel (``ground/<key>/a<x|y|z>``).
+
+    Every component is the record combination of :class:`~vbi_exudyn.specs.excitation.GroundExcitation`
+    (incidence θ: u_x = H1 cos θ - H2 sin θ, u_y = V, u_z = H1 sin θ + H2 cos θ), driven so that its
+    generalized-α acceleration is the record at every step; each line starts at its group delay
+    plus x / ``wave_speed`` under wave passage (as planar).
+    """
+    import math
+
+    from ..ground_motion import DriveComponent, ground_driver, ground_nodes
+
     sc = model.scenario
     ex = sc.excitation
     if ex is None:
-        return []
-    grid = np.minimum(np.arange(sc.n_steps + 3) * sc.dt, sc.duration)
-    out = []
-    for name, g in model._grounds.items():
-        grp = ex.groups[name]
-        tab = np.array(grp.displacement(grid)).T.copy()  # (n_grid, 3)
-        out.append((g, grp, tab))
-    return out
+        return None, {}
+    comps = []
+    for k, grp, shift in ground_nodes(ground_keys_3d(sc), sc.ground_groups, sc.deck.support_positions, ex):
+        th = math.radians(float(grp.incidence_deg or 0.0))
+        c, s = math.cos(th), math.sin(th)
+        h1, h2 = grp.longitudinal, grp.transverse
+        dx, dy, dz = model._grounds[k].drives
+        comps += [DriveComponent(dx, f"ground/{k}/ax", ((c, h1), (-s, h2)), shift),
+                  DriveComponent(dy, f"ground/{k}/ay", ((1.0, grp.vertical),), shift),
+                  DriveComponent(dz, f"ground/{k}/az", ((s, h1), (c, h2)), shift)]
+    return ground_driver(comps, h=sc.dt, n_steps=sc.n_steps, t_hold=sc.duration, spectral_radius=sc.solver.spectral_radius)
 
 
-def _make_recorder(model: CompiledModel3D) -> Recorder:
+def _make_recorder(model: CompiledSpatialModel) -> Recorder:
     mbs = model._mbs
     sc = model.scenario
     n = model.n_coordinates
@@ -226,7 +257,7 @@ def _make_recorder(model: CompiledModel3D) -> Recorder:
         pos = sc.deck.support_positions
         xs = tuple(0.5 * (pos[i] + pos[i + 1]) for i in range(len(pos) - 1))
     nodes, wts = bd.weights(np.array(xs))
-    g_first = model._grounds.get(sc.ground_groups[0]) if sc.ground_groups else None
+    g_first = model._grounds.get(ground_keys_3d(sc)[0]) if sc.ground_groups else None
     g0 = list(ltg(g_first.node)) if g_first is not None and g_first.moving else None
     for x, nd, w in zip(xs, nodes, wts):
         key = f"deck/x={_fmt_x(x)}"
@@ -274,10 +305,21 @@ def _make_recorder(model: CompiledModel3D) -> Recorder:
 
         rec.computed([f"bearing/{nm}/normal_force" for nm in sup.names] + [f"bearing/{nm}/shear_force" for nm in sup.names]
                      + [f"bearing/{nm}/shear_force_z" for nm in sup.names], ["N"] * (3 * len(sup.names)), support_forces)
+        _bearing_energy_channels(model, rec, sup.names, _core_bearing_springs(sc.deck))
+        seats = np.array([s.seat_length if s.seat_length is not None else np.inf for s in sc.deck.supports])
+
+        def unseated(ch):
+            # as the planar bearings: 1 from the first time |ux_rel| passed the seat length (latched)
+            u = np.stack([ch[f"bearing/{nm}/ux_rel"] for nm in sup.names], axis=1)
+            return list(np.maximum.accumulate(np.abs(u) > seats, axis=0).astype(float).T)
+
+        rec.derived([f"bearing/{nm}/unseated" for nm in sup.names], ["1"] * len(sup.names), unseated)
     if model._sub is not None:
         cu = model._sub.channel_units()
         names = model._sub.channel_names()
         rec.computed(names, [cu[k] for k in names], model._sub.channel_vector)
+        if model._sub.bearings:
+            _bearing_energy_channels(model, rec, model._sub.bearing_names, model._sub.bearing_springs())
     cs = model._contacts
     for bv in model._vehicles:
         g = list(ltg(bv.body_node))
@@ -317,7 +359,74 @@ def _make_recorder(model: CompiledModel3D) -> Recorder:
     return rec
 
 
-def _run(model: CompiledModel3D, progress=None) -> Results:
+def _core_bearing_springs(deck) -> list:
+    """(kx, kz, k_stick, rubber thickness, shear-strain capacity) of the deck-axis bearings of each
+    support line (no substructure): elastic x of an elastomeric / spring support, elastic z of a
+    transverse spring; ties and free directions store nothing."""
+    out = []
+    for s in deck.supports:
+        kx = float(s.kx) if s.kind in ("elastomeric", "spring") else 0.0
+        kz = s.transverse_spring[0]
+        out.append((kx, kz, None, s.rubber_thickness, s.shear_strain_capacity))
+    return out
+
+
+def _bearing_energy_channels(model: CompiledSpatialModel, rec: Recorder, names, springs) -> None:
+    """``bearing/<b>/dissipated_energy`` of every bearing and ``bearing/<b>/shear_strain`` of rubber
+    bearings, derived after the run from the recorded histories (the planar definitions,
+    engine/model.py ``_bearing_channels``, in both horizontal directions):
+
+    * dissipated energy = int (V_x du_x + V_z du_z) (trapezoidal rule over the recorded samples,
+      :func:`..result_meta.trapezoidal_work`) minus the stored energy: k_x u_x^2 / 2 + k_z u_z^2 / 2
+      of an elastic bearing, |V|^2 / (2 k_stick) of a friction bearing (its elastic stick spring);
+    * shear strain = |(u_x, u_z)| / t_r, the resultant horizontal shear strain of EN 1337-3:2005
+      §5.3.3.3 (epsilon_q = v_xy / T_q; in-plane in a planar run, |u_x| / t_r).
+
+    The histories are kept on the model for ``meta["bearings"]`` (:func:`_bearings_meta`)."""
+    kx = np.array([s[0] for s in springs], dtype=float)
+    kz = np.array([s[1] for s in springs], dtype=float)
+    fr = [(k, s[2]) for k, s in enumerate(springs) if s[2] is not None]
+    rubber = [k for k, s in enumerate(springs) if s[3] is not None]
+    names = list(names)
+
+    def derived(ch):
+        stack = lambda q: np.stack([ch[f"bearing/{nm}/{q}"] for nm in names], axis=1)  # noqa: E731
+        ux, uz, fx, fz = stack("ux_rel"), stack("uz_rel"), stack("shear_force"), stack("shear_force_z")
+        work = trapezoidal_work(ux, fx) + trapezoidal_work(uz, fz)
+        stored = 0.5 * kx * ux**2 + 0.5 * kz * uz**2
+        for k, k_stick in fr:
+            stored[:, k] = (fx[:, k] ** 2 + fz[:, k] ** 2) / (2.0 * k_stick)
+        diss = work - stored
+        gamma = {k: np.hypot(ux[:, k], uz[:, k]) / springs[k][3] for k in rubber}
+        model._bearing_histories = {"names": names, "ux": ux, "uz": uz, "dissipated": diss, "gamma": gamma,
+                                    "capacity": {k: springs[k][4] for k in rubber}}
+        return list(diss.T) + [gamma[k] for k in rubber]
+
+    rec.derived([f"bearing/{nm}/dissipated_energy" for nm in names] + [f"bearing/{names[k]}/shear_strain" for k in rubber],
+                ["J"] * len(names) + ["1"] * len(rubber), derived)
+
+
+def _bearings_meta(model: CompiledSpatialModel, t_arr, ch) -> dict:
+    """``meta["bearings"]`` in the planar shape (:func:`..result_meta.bearing_meta`) plus the spatial
+    ``displacement_max_z`` = max |uz_rel|."""
+    h = getattr(model, "_bearing_histories", None)
+    if h is None or len(t_arr) == 0:
+        return {}
+    names = h["names"]
+    n = len(names)
+    sub = model._sub
+    if sub is not None:
+        flags = np.stack([ch[f"bearing/{nm}/unseated"] for nm in names], axis=1) > 0.5
+        unseated, t_un = sub.unseated, sub._t_unseated
+    else:  # deck-axis supports: the latched seat flags (first times from them)
+        flags = np.stack([ch[f"bearing/{nm}/unseated"] for nm in names], axis=1) > 0.5
+        unseated, t_un = flags[-1], np.full(n, np.inf)
+    extra = {nm: {"displacement_max_z": float(np.abs(h["uz"][:, k]).max())} for k, nm in enumerate(names)}
+    return bearing_meta(t_arr, names, h["ux"], h["dissipated"], flags, unseated, t_un, h["gamma"], h["capacity"],
+                        extra=extra)
+
+
+def _run(model: CompiledSpatialModel, progress=None) -> Results:
     sc = model.scenario
     mbs = model._mbs
     n = model.n_coordinates
@@ -328,21 +437,10 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
     solver = exu.MainSolverImplicitSecondOrder()
     cs = model._contacts
     sdata = mbs.systemData
-    drivers = _ground_drivers(model)
-    dt = sc.dt
-    if drivers:
-        def drive_ground(mbs_, t):
-            # PreStep gets the step's end time: prescribe the ground there
-            k = int(round(t / dt))
-            for g, grp, tab in drivers:
-                if abs(k * dt - t) <= 1e-9 * dt and k < len(tab):
-                    u = tab[k]
-                else:
-                    u = [float(np.asarray(c)[0]) for c in grp.displacement(np.array([t]))]
-                for c in range(3):
-                    mbs_.SetObjectParameter(g.drives[c], "offset", float(u[c]))
-
-        hooks.pre_step.append(drive_ground)
+    driver, ground_corrections = _ground_drivers(model)
+    if driver is not None:  # PreStep gets the step's end time: the driver prescribes the ground there
+        hooks.pre_step.append(driver.pre_step)
+        hooks.post_step.append(driver.post_step)
     if cs is not None:
         hooks.pre_step.append(lambda mbs_, t: cs.place(mbs_, t))
         if cs.unilateral or (cs.iterate_slip and np.any(np.isfinite(cs.mu))):
@@ -396,10 +494,19 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
             "steps": int(state["step"]) - 1, "python_callback_s": float(hooks.seconds),
             "python_callbacks": int(hooks.calls), "contact_switches": int(cs.switches) if cs else 0,
             "tyre_slide_events": int(cs.slide_events) if cs else 0,
-            "static_wheel_loads": model.static_wheel_loads}
+            "static_wheel_loads": model.static_wheel_loads, "ground_start_correction": ground_corrections}
     if model._sub is not None:
         meta.update(model._sub.meta())
+    # the planar meta shapes (vbi_exudyn.schema; engine/result_meta.py, one implementation for both)
+    meta["bearings"] = _bearings_meta(model, t_arr, ch)
+    if model._sub is None:
+        meta["unseated_bearings"] = [nm for nm, d in meta["bearings"].items() if d["unseated"]]
+    meta["piers"] = pier_meta(t_arr, ch, [(p.name, float(p.spec.height), getattr(p.spec, "capacity", None))
+                                          for p in model._sub.piers] if model._sub is not None else [],
+                              meta.get("hinges") or {})
     meta["vehicle_safety"] = _vehicle_safety(model, t_arr, ch)
+    meta["vehicles"] = {bv.name: {"track_width": float(bv.placement.vehicle.track_width),
+                                  "cog_height": float(bv.placement.vehicle.total_cog_height)} for bv in model._vehicles}
     meta["solver"] = solver_meta(grid, sc.name, {"abs_tol": float(model._settings.timeIntegration.newton.absoluteTolerance),
                                                   "rel_tol": float(model._settings.timeIntegration.newton.relativeTolerance)},
                                  stacklevel=2)
@@ -410,7 +517,8 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
 
     sub = model._sub
     _attach_validity(res, pier_heights={p.name: float(p.spec.height) for p in sub.piers} if sub is not None else {},
-                     seat_lengths={b.site.name: b.site.support.seat_length for b in sub.bearings} if sub is not None else {})
+                     seat_lengths={b.site.name: b.site.support.seat_length for b in sub.bearings} if sub is not None else
+                     {nm: s.seat_length for nm, s in zip(model._supports.names, sc.deck.supports)} if model._supports is not None else {})
     if not finished:
         # why: Exudyn's solver state after the failed step, named after the model's items
         from ..failure import diagnose
@@ -425,7 +533,7 @@ def _run(model: CompiledModel3D, progress=None) -> Results:
     return res
 
 
-def _row_labels(model: CompiledModel3D) -> list:
+def _row_labels(model: CompiledSpatialModel) -> list:
     """Name of the model item of every row of Exudyn's system (deck nodes, vehicles, grounds;
     piers and bearings of a substructure by the nodes they connect)."""
     from ..failure import row_labels
@@ -454,7 +562,7 @@ def _row_labels(model: CompiledModel3D) -> list:
     return row_labels(model._mbs, nodes, objects)
 
 
-def _vehicle_safety(model: CompiledModel3D, t, ch) -> dict:
+def _vehicle_safety(model: CompiledSpatialModel, t, ch) -> dict:
     """Per vehicle: peak |roll|, the static overturning angle atan(b / 2h) (the centre of mass over
     the outer contact line), whether it was passed, the first lift-off time and the peak lateral slip."""
     out = {}
@@ -473,7 +581,3 @@ def _vehicle_safety(model: CompiledModel3D, t, ch) -> dict:
                         "max_lateral_slip": float(max(np.abs(ch[f"{key}{w.label}/lateral_slip"]).max() for w in bv.wheels))}
     return out
 
-
-def simulate_3d(scenario: Scenario3D) -> Results:
-    """Compile ``scenario`` into a fresh 3D system and run it."""
-    return compile_scenario_3d(scenario).run()

@@ -53,12 +53,14 @@ from ..hooks import StepHooks
 from ...errors import SpecError
 from ...hysteresis import biaxial as hbx
 from ..plasticity import yield_circle
-from ...specs.three_d_substructure import Pier3DSpec, Support3DSpec
+from ..result_meta import hinge_summary
+from ...specs.pier import PierSpec
+from .bearing import BearingLaw
 
 _OV = exu.OutputVariableType
 
 #: channel keys of the base hinges (:mod:`vbi_exudyn.schema`): moment about z (longitudinal bending, the 2D
-#: hinge; spec field ``hinge_z``) and about x (transverse bending; spec field ``hinge_x``)
+#: hinge; PierSpec field ``hinge``) and about x (transverse bending; ``hinge_transverse``)
 HINGE_KEYS = ("hinge", "hinge_transverse")
 
 __all__ = ["BearingSite", "build_substructure_3d", "BuiltSubstructure3D", "HINGE_KEYS"]
@@ -72,7 +74,7 @@ class BearingSite:
     ----------
     name : str
         Unique bearing name (channels ``bearing/<name>/...``).
-    support : Support3DSpec
+    support : BearingLaw
     x, z : float
         Plan position [m].
     deck_marker : int
@@ -83,7 +85,7 @@ class BearingSite:
     """
 
     name: str
-    support: Support3DSpec
+    support: BearingLaw
     x: float
     z: float
     deck_marker: int
@@ -111,7 +113,7 @@ def _cm(mbs, node, c):
 @dataclass
 class _Pier:
     name: str
-    spec: Pier3DSpec
+    spec: PierSpec
     x: float
     node: int                   # base node (rigid: the body's node)
     body: int                   # rigid body, or the top ANCF element (flexible)
@@ -226,7 +228,6 @@ class BuiltSubstructure3D:
         n = len(bearings)
         self.unseated = np.zeros(n, dtype=bool)
         self._t_unseated = np.full(n, np.inf)  # first time past the seat [s]
-        self._max_rel = np.zeros((n, 2))
         self._max_slip = np.zeros(len(fr))
         self._names = None
         self._static_forces = None  # (shear, normal) of the static stage, see after_static
@@ -259,6 +260,20 @@ class BuiltSubstructure3D:
             u.update({f"{k}/ux_rel": "m", f"{k}/uz_rel": "m", f"{k}/uy_rel": "m", f"{k}/normal_force": "N",
                       f"{k}/shear_force": "N", f"{k}/shear_force_z": "N", f"{k}/unseated": "1"})
         return u
+
+    def bearing_springs(self) -> List[Tuple[float, float, Optional[float], Optional[float], Optional[float]]]:
+        """Per bearing (kx, kz, k_stick or None, rubber thickness or None, shear-strain capacity): the
+        elastic shear stiffnesses that store energy (elastomeric; ties and free directions store
+        none), the stick stiffness of a friction bearing, and the rubber data of the planar
+        ``SupportSpec`` fields (``rubber_thickness``, ``shear_strain_capacity``) for the shear strain."""
+        out = []
+        for b in self.bearings:
+            s = b.site.support
+            el = s.kind == "elastomeric"
+            out.append((float(s.kx) if el else 0.0, float(s.kz) if el else 0.0,
+                        float(s.k_stick) if s.kind == "friction" else None,
+                        getattr(s, "rubber_thickness", None), getattr(s, "shear_strain_capacity", None)))
+        return out
 
     def channel_names(self) -> List[str]:
         """Channel names in the order of :meth:`channel_vector`."""
@@ -389,7 +404,6 @@ class BuiltSubstructure3D:
                     b = p.biaxial
                     b.commit(b.sign * q[p.ltg[list(b.coords)]], t)
         hr = np.abs(d[:, [0, 2]])
-        self._max_rel = np.maximum(self._max_rel, hr)
         now = np.any(hr > self._seat, axis=1)
         self._t_unseated[now & ~self.unseated] = t
         self.unseated |= now
@@ -458,10 +472,8 @@ class BuiltSubstructure3D:
         committed plastic rotation at the end, as in 2D), ``yield_rotation``, ``dissipated_energy``; the
         transverse hinge (moment about x) has the same keys in ``hinges[pier]["transverse"]``; a coupled
         hinge adds ``resultant_ductility`` and ``total_dissipated_energy``. ``unseated_bearings``;
-        ``bearings[name]`` with the 2D keys (``displacement_max`` = max |ux_rel|, ``unseated``,
-        ``time_unseated``, ``dissipated_energy`` for friction bearings, None otherwise (not computed
-        in 3D), ``shear_strain_*`` None: no rubber thickness in 3D) plus ``displacement_max_z``;
-        ``friction`` (max and residual slip, dissipated energy)."""
+        ``friction`` (max and residual slip, committed dissipated work). ``meta["bearings"]`` is the
+        model's, from the recorded channels (engine/three_d/model.py, the planar shape)."""
         hinges = {}
         for p in self.piers:
             per = {}
@@ -469,18 +481,14 @@ class BuiltSubstructure3D:
                 h = p.biaxial.history()
                 ty = p.biaxial.law.theta_y
                 for c, d in ((1, "hinge"), (0, "hinge_transverse")):  # history columns: about x, about z
-                    mu = float(np.max(np.abs(h[:, 0, c])) / ty)
-                    per[d] = {"rotation_ductility": mu, "ductility": mu, "residual_rotation": float(h[-1, 2, c]),
-                              "yield_rotation": ty, "dissipated_energy": float(h[-1, 3, c])}
+                    per[d] = hinge_summary(np.max(np.abs(h[:, 0, c])) / ty, h[-1, 2, c], ty, h[-1, 3, c])
             else:
                 hs = self.hinges
                 for d, hn in p.hinge_names.items():
                     law = hs.laws[hs.index(hn)]
                     # residual rotation as in 2D: the committed plastic rotation at the end
-                    per[d] = {"rotation_ductility": hs.rotation_ductility(hn), "ductility": hs.ductility(hn),
-                              "residual_rotation": float(p.hinge_sign * hs.residual_rotation(hn)),
-                              "yield_rotation": float(law.theta_y),
-                              "dissipated_energy": float(hs.dissipated_energy(hn)[-1])}
+                    per[d] = hinge_summary(hs.rotation_ductility(hn), p.hinge_sign * hs.residual_rotation(hn),
+                                           float(law.theta_y), hs.dissipated_energy(hn)[-1])
             dd = dict(per.get("hinge", {}))
             if "hinge_transverse" in per:
                 dd["transverse"] = per["hinge_transverse"]
@@ -492,23 +500,13 @@ class BuiltSubstructure3D:
         for j, b in enumerate(self._friction):
             fr[b.site.name] = {"max_slip": float(self._max_slip[j]), "residual_slip": self.friction_state.slip[j].tolist(),
                                "dissipated_energy": float(self.friction_state.work[j])}
-        bearings = {}
-        for i, b in enumerate(self.bearings):
-            t_un = self._t_unseated[i]
-            bearings[b.site.name] = {"shear_strain_max": None, "shear_strain_capacity": None,
-                                     "time_capacity_exceeded": None,
-                                     "dissipated_energy": fr[b.site.name]["dissipated_energy"] if b.site.name in fr else None,
-                                     "displacement_max": float(self._max_rel[i, 0]),
-                                     "displacement_max_z": float(self._max_rel[i, 1]),
-                                     "unseated": bool(self.unseated[i]),
-                                     "time_unseated": float(t_un) if np.isfinite(t_un) else None}
         return {"hinges": hinges,
                 "unseated_bearings": [b.site.name for b, u in zip(self.bearings, self.unseated) if u],
-                "bearings": bearings, "friction": fr}
+                "friction": fr}
 
 
 # ---------------------------------------------------------------------------- builders
-def _build_rigid_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int, fixed_marker: int,
+def _build_rigid_pier(mbs, name: str, p: PierSpec, x: float, ground_node: int, fixed_marker: int,
                       deck_level: float, gravity: float) -> Tuple[_Pier, list]:
     H = p.height
     node = _node(mbs, eii.NodeRigidBodyRxyz, referenceCoordinates=[float(x), float(deck_level - H), 0.0, 0.0, 0.0, 0.0])
@@ -535,7 +533,7 @@ def _build_rigid_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int,
     if p.biaxial_hinge is not None:
         pier.biaxial = _BiaxialHinge(mbs, p.biaxial_hinge, node)
     else:
-        for d, law, c in (("hinge_transverse", p.hinge_x, 3), ("hinge", p.hinge_z, 5)):
+        for d, law, c in (("hinge_transverse", p.hinge_transverse, 3), ("hinge", p.hinge, 5)):
             if law is None:
                 _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, nm[c]])
             else:
@@ -545,11 +543,11 @@ def _build_rigid_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int,
     return pier, hinge_rows
 
 
-def _column_section(p: Pier3DSpec) -> "exu.BeamSection":
+def _column_section(p: PierSpec) -> "exu.BeamSection":
     sec = exu.BeamSection()
     GA = p.shear_stiffness
     # ANCFBeam order (EA, GA_y, GA_z, GJ, EI_y, EI_z); local y = -x, local z = z: EI_y bends in the y-z plane
-    K = np.diag([p.EA, GA, GA, p.GJ, p.EI_transverse, p.EI_longitudinal])
+    K = np.diag([p.EA, GA, GA, p.GJ, p.EI_transverse, p.EI])
     sec.stiffnessMatrix = K
     sec.dampingMatrix = p.stiffness_damping_coefficient * K
     # inertia[0, 0] would act as rotary inertia of both bending planes; the torsional inertia is split
@@ -559,7 +557,7 @@ def _column_section(p: Pier3DSpec) -> "exu.BeamSection":
     return sec
 
 
-def _build_flexible_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: int, fixed_marker: int,
+def _build_flexible_pier(mbs, name: str, p: PierSpec, x: float, ground_node: int, fixed_marker: int,
                          deck_level: float, gravity: float) -> Tuple[_Pier, list]:
     """ANCF beam column (NodePointSlope23: r, r_y, r_z with r_y = -e_x, r_z = e_z, axis e_y).
 
@@ -600,7 +598,7 @@ def _build_flexible_pier(mbs, name: str, p: Pier3DSpec, x: float, ground_node: i
     if p.biaxial_hinge is not None:
         pier.biaxial = _BiaxialHinge(mbs, p.biaxial_hinge, base, n_coords=9, coords=(7, 4), sign=-1.0)
     else:
-        for d, law, c in (("hinge_transverse", p.hinge_x, 7), ("hinge", p.hinge_z, 4)):
+        for d, law, c in (("hinge_transverse", p.hinge_transverse, 7), ("hinge", p.hinge, 4)):
             if law is None:
                 _add(mbs, eii.ObjectConnectorCoordinate, markerNumbers=[fixed_marker, _cm(mbs, base, c)])
             else:
@@ -643,7 +641,7 @@ def _build_bearing(mbs, site: BearingSite, support_marker: int, friction_index: 
     return b
 
 
-def _friction_uf(sub_ref, j: int, s: Support3DSpec, ky: float, cy: float):
+def _friction_uf(sub_ref, j: int, s: BearingLaw, ky: float, cy: float):
     k = float(s.k_stick)
 
     def friction_force(mbs, t, itemNumber, u, v, stiffness, damping, offset):
@@ -656,7 +654,7 @@ def _friction_uf(sub_ref, j: int, s: Support3DSpec, ky: float, cy: float):
     return friction_force
 
 
-def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[str, Tuple[Pier3DSpec, float]],
+def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[str, Tuple[PierSpec, float]],
                           ground_node_of: Callable[[str], int], deck_level: float, hooks: StepHooks,
                           gravity: float, hinge_user_function: str = "python") -> BuiltSubstructure3D:
     """Build piers, pier caps, base hinges and bearing connectors in ``mbs`` (not yet assembled).
@@ -666,7 +664,7 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
     mbs : exudyn MainSystem
     sites : sequence of BearingSite
         Bearings with their deck markers (built by the deck builder).
-    piers : mapping name -> (Pier3DSpec, x)
+    piers : mapping name -> (PierSpec, x)
         Piers at plan position (x, z = 0); the cap is at ``deck_level``.
     ground_node_of : callable
         Site or pier name -> node index of its 3-coordinate ground node
@@ -689,8 +687,8 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
     for i, s in enumerate(sites):
         if not isinstance(s, BearingSite):
             raise SpecError(f"sites[{i}]", s, "must be a BearingSite")
-        if not isinstance(s.support, Support3DSpec):
-            raise SpecError(f"sites[{i}].support", s.support, "must be a Support3DSpec")
+        if not isinstance(s.support, BearingLaw):
+            raise SpecError(f"sites[{i}].support", s.support, "must be a BearingLaw")
         if names.count(s.name) > 1 or "/" in s.name or not s.name:
             raise SpecError(f"sites[{i}].name", s.name, "bearing names must be unique, non-empty and contain no '/'")
         if s.pier is not None and s.pier not in piers:
@@ -698,8 +696,8 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
     for pn, val in piers.items():
         if "/" in pn or not pn:
             raise SpecError("piers", pn, "pier names must be non-empty and contain no '/'")
-        if not (isinstance(val, tuple) and len(val) == 2 and isinstance(val[0], Pier3DSpec)):
-            raise SpecError(f"piers[{pn}]", val, "must be a (Pier3DSpec, x) pair")
+        if not (isinstance(val, tuple) and len(val) == 2 and isinstance(val[0], PierSpec)):
+            raise SpecError(f"piers[{pn}]", val, "must be a (PierSpec, x) pair")
     fixed = _node(mbs, eii.NodePointGround, referenceCoordinates=[0.0, 0.0, 0.0])
     fixed_marker = _cm(mbs, fixed, 0)
     built: Dict[str, _Pier] = {}

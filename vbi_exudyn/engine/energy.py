@@ -743,8 +743,7 @@ def spatial_layout(model):
     cs = model._contacts
     excl = set()
     tyre_objs = set()
-    if cs is not None:
-        excl.update(int(x) for x in cs.vehicle_load if x >= 0)
+    if cs is not None:  # (the spatial contact has no load objects: its damper shifts are spring offsets)
         for table in cs.conn:
             for v in table.values():
                 if v[3] >= 0:

@@ -104,8 +104,10 @@ class Scenario:
     contact : {'unilateral', 'bilateral'}
         Unilateral tyres can lift off (contact force never tensile);
         bilateral keeps contact (benchmarks).
-    roughness : RoughnessProfile, optional
-        Road profile r(x) [m] along the deck and the approach roads.
+    roughness : RoughnessProfile or (RoughnessProfile, RoughnessProfile), optional
+        Road profile r(x) [m] along the deck and the approach roads. Spatial models also take a
+        pair (left, right): the tracks of the wheels on the driver's left and right (e.g. two
+        profiles generated coherently, or simply two given ones); one profile serves both tracks.
     gravity : float
         [m/s^2] acting in -y.
     deck_self_weight : bool
@@ -142,7 +144,7 @@ class Scenario:
 
     The dimension is the deck's (:attr:`space`). In a spatial model every placement needs a
     ``lane`` of the deck that the vehicle (spatial fields given) fits in; moving forces, point
-    masses, roughness, ``ground_displacement``, ``damping`` and energy outputs are planar only
+    masses, ``ground_displacement``, ``damping`` and energy outputs are planar only
     so far (the spatial compiler says so).
     """
 
@@ -225,8 +227,19 @@ class Scenario:
                     if not (0.0 <= x <= L):
                         raise SpecError(f"vehicle[{p.vehicle.name}].position", p.position,
                                         f"puts axle {i + 1} at x = {x:.3f} m, off the deck [0, {L:g}] m")
-        if self.roughness is not None and not (hasattr(self.roughness, "elevation") and hasattr(self.roughness, "slope")):
-            raise SpecError("scenario.roughness", self.roughness, "must be a RoughnessProfile")
+        if self.roughness is not None:
+            def _profile(r):
+                return hasattr(r, "elevation") and hasattr(r, "slope")
+
+            rough = self.roughness
+            if not _profile(rough):
+                pair = tuple(rough) if isinstance(rough, (tuple, list)) else ()
+                if len(pair) != 2 or not all(_profile(r) for r in pair):
+                    raise SpecError("scenario.roughness", rough, "must be a RoughnessProfile" + (
+                        "" if self.deck.space == "planar" else " (both wheel tracks) or a pair (left, right) of RoughnessProfile"))
+                if self.deck.space == "planar":
+                    raise SpecError("scenario.roughness", "(left, right)", "a pair of wheel tracks is " + SPATIAL_ONLY)
+                object.__setattr__(self, "roughness", pair)
         if self.outputs.deck_points is not None:
             for x in self.outputs.deck_points:
                 if not (0.0 <= x <= L):

@@ -112,7 +112,6 @@ class CompiledSpatialModel:
 
 #: Scenario features the spatial model does not build yet: (field, is it given?)
 _PLANAR_ONLY = (("moving_forces", lambda sc: bool(sc.moving_forces)), ("point_masses", lambda sc: bool(sc.point_masses)),
-                ("roughness", lambda sc: sc.roughness is not None),
                 ("ground_displacement", lambda sc: sc.ground_displacement is not None),
                 ("damping", lambda sc: sc.damping is not None))
 
@@ -152,9 +151,12 @@ def compile_spatial(scenario: Scenario) -> CompiledSpatialModel:
         first, last = keys[0], keys[-1]
         contacts = ContactSet3D(mbs, deck=deck, approach=grounds[first], exit_=grounds[last], vehicles=vehicles,
                                 deck_length=L, duration=scenario.duration, dt=scenario.dt,
-                                unilateral=scenario.contact == "unilateral", iterate_slip=scenario.iterate_tyre_slip)
+                                unilateral=scenario.contact == "unilateral", iterate_slip=scenario.iterate_tyre_slip,
+                                roughness=scenario.roughness)
     mbs.Assemble()
     n = mbs.systemData.ODE2Size()
+    if contacts is not None:
+        contacts.finalize(mbs, n)
     deck.coord_index = np.array([mbs.systemData.GetNodeLTGODE2(nd)[0] for nd in deck.nodes], dtype=int)
     if sub is not None:
         sub.bind(mbs)

@@ -94,13 +94,27 @@ def record_suite(suite: str, *, names: Optional[Sequence[str]] = None, records_d
 def prepare_record(gm, duration: float, *, lead: float = 1.0):
     """A ``duration`` [s] window of ``gm``: from 1 s before its 5 % Arias time (if the record is
     longer than ``duration``), padded with zeros when shorter."""
+    start = record_window(gm, duration, lead=lead)
+    return window(gm, start, duration)
+
+
+def record_window(gm, duration: float, *, lead: float = 1.0) -> float:
+    """Start time [s] of the window of :func:`prepare_record`: 0 for a record no longer than
+    ``duration``, else ``lead`` before its 5 % Arias time (on the record's time grid)."""
     from vbi_exudyn.records.intensity import _husid
 
-    if gm.duration > duration:
-        h = _husid(gm)
-        t5 = float(np.interp(0.05, h / h[-1], gm.time)) if h[-1] > 0 else 0.0
-        start = max(0.0, min(t5 - lead, gm.duration - duration))
-        start = round(start / gm.dt) * gm.dt
+    if gm.duration <= duration:
+        return 0.0
+    h = _husid(gm)
+    t5 = float(np.interp(0.05, h / h[-1], gm.time)) if h[-1] > 0 else 0.0
+    start = max(0.0, min(t5 - lead, gm.duration - duration))
+    return round(start / gm.dt) * gm.dt
+
+
+def window(gm, start: float, duration: float):
+    """``gm`` from ``start`` for ``duration`` [s], padded with zeros when shorter (the same window
+    cut from every component of one station keeps them aligned)."""
+    if start > 0.0 or gm.duration > duration:
         gm = gm.trimmed(start, min(start + duration, gm.duration))
     if gm.duration < duration + 2 * gm.dt:
         gm = gm.padded(after=duration + 2 * gm.dt - gm.duration)

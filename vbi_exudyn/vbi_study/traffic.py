@@ -168,8 +168,9 @@ def queue(lane: Lane, kinds: Sequence[str], deck_length: float, gaps: Sequence[f
 
 
 def standstill(lanes: Sequence[Lane], deck_length: float, *, seed: int = 1, max_per_lane: int | None = None,
-               data=None) -> Tuple[TrafficVehicle, ...]:
-    """Congested traffic at rest: every lane filled with a random-mix queue as far as it fits."""
+               data=None, mix=None) -> Tuple[TrafficVehicle, ...]:
+    """Congested traffic at rest: every lane filled with a random-mix queue as far as it fits
+    (``mix``: kind -> share, default ``models/traffic.py`` MIX)."""
     lanes = _check_common(lanes, deck_length, seed=seed, max_per_lane=max_per_lane, what="traffic.standstill")
     data = _data(load_model("traffic").CONGESTED if data is None else data, ["gap_min", "gap_max"],
                  "traffic.standstill.data")
@@ -178,7 +179,7 @@ def standstill(lanes: Sequence[Lane], deck_length: float, *, seed: int = 1, max_
     for lane in lanes:
         kinds, gaps, used = [], [], 0.5
         while max_per_lane is None or len(kinds) < max_per_lane:
-            k = random_kinds(1, rng)[0]
+            k = random_kinds(1, rng, mix)[0]
             g = float(rng.uniform(data["gap_min"], data["gap_max"]))
             if used + _geom(k)[2] > deck_length:
                 break

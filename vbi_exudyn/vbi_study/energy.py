@@ -1,0 +1,90 @@
+"""Energy partition of one run of the traffic study (issue 16, item 5).
+
+Reads the engine's energy balance (``OutputSpec(energy=True)``: channels ``energy/<term>`` and
+``Results.meta["energy"]``, see :mod:`vbi_exudyn.engine.energy`; read only). The balance is
+
+    input = kinetic + gravity + strain_deck + strain_piers + hinges + bearings + friction + tyres
+            + suspensions + damping + balance_error
+
+in the absolute formulation (``input`` includes the work of moving the whole bridge with the
+ground). The partition at the end of the run splits ``input`` into:
+
+* ``hinges``: the pier-base hinges' work ∫M dθ, of which ``hinges_dissipated`` is the sum of the
+  hysteretic dissipation of every hinge (``meta["hinges"][p]["dissipated_energy"]``);
+* ``bearings``: spring / elastomeric / LRB / HDR bearings and stoppers, and ``friction``: the
+  Coulomb friction bearings (stick + sliding); ``bearings_dissipated`` = the sum of the
+  ``bearing/<b>/dissipated_energy`` channels at the end;
+* ``damping``: structural (Rayleigh relative to the ground and member strain-rate) damping;
+* ``suspensions``: vehicle suspensions (spring + damper work); ``tyres``: tyre springs, dampers and
+  the locked-wheel sliding μN|Δs| (``tyres_sliding`` = meta's ``tyre_sliding``; rolling tyres'
+  slip energy joins with issue 13);
+* ``stored`` = kinetic + gravity + strain_deck + strain_piers (what is still in the system);
+* ``balance_error`` and the **closure** max|balance_error| / max|input| over the run (the issue's
+  check: <= 2 %).
+
+Limits: the partition is at the last sample; energy still stored in hinges, bearings and
+springs is in their terms (only the ``*_dissipated`` entries are purely dissipated).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: partition terms (``energy_<term>`` columns) and their labels
+TERMS = {"hinges": "pier-base hinges", "bearings": "bearings (elastomeric/LRB/HDR, stoppers)",
+         "friction": "friction bearings", "damping": "structural damping", "suspensions": "vehicle suspensions",
+         "tyres": "tyres (springs, dampers, locked-wheel sliding)", "stored": "still stored (kinetic, strain, gravity)",
+         "balance_error": "balance error"}
+#: the closure tolerance of the issue (fraction of the peak input)
+CLOSURE_TOL = 0.02
+
+
+def partition(res) -> dict:
+    """Flat dict of the energy partition at the end of ``res`` (J and fractions of the input).
+
+    Keys: ``energy_input`` [J], ``energy_<term>`` [J] and ``energy_<term>_share`` (of the input at
+    the end) for every term of :data:`TERMS`, ``energy_hinges_dissipated``,
+    ``energy_bearings_dissipated``, ``energy_tyres_sliding`` [J], ``energy_closure`` (max
+    |balance_error| / max |input|). Empty dict when the run has no energy channels (energy off)."""
+    e = res.meta.get("energy")
+    if not e or "energy/input" not in res:
+        return {}
+    fin = {k: float(res[f"energy/{k}"][-1]) for k in ("input", "kinetic", "gravity", "strain_deck", "strain_piers",
+                                                        "hinges", "bearings", "friction", "tyres", "suspensions",
+                                                        "damping", "balance_error")}
+    inp = np.asarray(res["energy/input"], dtype=float)
+    err = np.asarray(res["energy/balance_error"], dtype=float)
+    peak = float(np.max(np.abs(inp))) if inp.size else 0.0
+    out = {"energy_input": fin["input"]}
+    parts = {k: fin[k] for k in ("hinges", "bearings", "friction", "damping", "suspensions", "tyres", "balance_error")}
+    parts["stored"] = fin["kinetic"] + fin["gravity"] + fin["strain_deck"] + fin["strain_piers"]
+    for k in TERMS:
+        out[f"energy_{k}"] = parts[k]
+        out[f"energy_{k}_share"] = parts[k] / fin["input"] if fin["input"] > 0 else math.nan
+    out["energy_hinges_dissipated"] = float(sum(float(v.get("dissipated_energy", 0.0))
+                                                for v in (res.meta.get("hinges") or {}).values()))
+    out["energy_bearings_dissipated"] = float(sum(float(res[n][-1]) for n in res.names("bearing/*/dissipated_energy")
+                                                  if len(res[n])))
+    out["energy_tyres_sliding"] = float(e.get("tyre_sliding", 0.0))
+    out["energy_closure"] = float(np.max(np.abs(err))) / peak if peak > 0 else 0.0
+    return out
+
+
+def partition_table(df, cases=None) -> list:
+    """Per case: the arithmetic mean over runs of each term's share of the input (rows for the
+    report), and the worst closure."""
+    cases = cases or list(dict.fromkeys(df["case"]))
+    rows = []
+    for c in cases:
+        s = df[df["case"] == c]
+        if "energy_input" not in s or not s["energy_input"].notna().any():
+            continue
+        r = {"case": c, "runs": int(s["energy_input"].notna().sum()),
+             "input_MJ": float(s["energy_input"].mean()) / 1e6}
+        for k in TERMS:
+            col = f"energy_{k}_share"
+            r[k] = float(s[col].mean()) if col in s else math.nan
+        r["closure_max"] = float(s["energy_closure"].max())
+        rows.append(r)
+    return rows

@@ -1,0 +1,397 @@
+"""Case families of the seismic traffic study, version 2 (issue 16, item 1).
+
+A *case* is one named scenario of the study under one record and one traffic seed. Cases come
+in *families* (:data:`FAMILIES`), each a documented scenario family on the designed reference
+viaduct (:mod:`vbi_exudyn.reference_bridge`, layout ``'jra_fixed_movable'`` by default, 2 %
+Rayleigh damping relative to the ground at the sliding T1 and the first deck-vertical mode):
+
+``bridge_alone``
+    The viaduct without traffic.
+``added_mass``
+    The congested standstill traffic of ``parked`` as point masses (static axle load / g,
+    unsprung masses included) at the deck nodes under the axles: the inertia of the traffic,
+    without its dynamics. This is how EN 1998-2 §4.1.2 (ψ2,1 Q_k,1) and JRA 2017 Part V treat
+    traffic in design, as mass only.
+``parked``
+    The same vehicles, at rest, as multibody vehicles (body, pitch, suspensions, axles, tyres).
+    The brakes are locked: each axle is held longitudinally by its tyre spring (``k_longitudinal``)
+    and slides at μ·N. This spring-held parked vehicle **is the locked-wheel limit** of the
+    rolling tyre model of issue 13, whose ``parked`` driver must reproduce it within 1 %.
+``sweep_parked`` / ``sweep_added_mass``
+    A traffic-mass sweep from 0 to 30 % of the deck mass (:data:`SWEEP_FRACTIONS`), each level
+    the same vehicles parked and as added mass. The top of the sweep is the design live load,
+    as mass: the JRA 2017 B live load over the whole deck is 28 % of this deck's mass
+    (:func:`design_live_load`). Case names are ``sweep_parked_10pct``, and so on. At 0 % the
+    scenario has no traffic and is the bridge alone, to the last bit (a test pins this).
+``moving_held`` (sensitivity only)
+    Today's "moving" case: random free-flow streams at 60–80 km/h whose axles are tied
+    longitudinally by the braked-tyre spring to points moving at the prescribed speed. That
+    spring is the physics of a braked car (issue 13), so the case is **not** moving traffic. It
+    is kept only as a named sensitivity case, reported as such and never as "moving vehicles".
+``congested``, ``free_flow``, ``braking`` (pending: the rolling tyre model)
+    The density-matched moving cases: the *same vehicles at the same positions and density as*
+    ``parked``, crawling at 5–20 km/h, at 60–80 km/h, or moving and braking at the record's onset
+    (5 % Arias time, Trifunac & Brady 1975) plus a driver reaction time of 1.5 s (Green 2000,
+    "How long does it take to stop?", Transp. Human Factors 2(3): unexpected-event median
+    ≈ 1.5 s). Their definitions (:func:`density_matched_traffic`) are complete and
+    checked; building their scenario raises :class:`PendingModelError` naming the missing
+    rolling-tyre model of issue 13, never a silent fallback to the held spring.
+
+Limits: 2D model (all lanes on one girder line, no eccentricity); longitudinal ground motion,
+plus the vertical one when the record has a real vertical component; the parked vehicles'
+longitudinal coupling is the locked-wheel spring-slider.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Optional, Tuple
+
+import numpy as np
+
+import vbi_exudyn as vx
+from ..errors import SpecError
+from . import cases as C
+from . import traffic as tr
+
+#: mass levels of the sweep, fractions of the deck mass (0 = bridge alone, 0.30 ≈ JRA B live load)
+SWEEP_FRACTIONS = (0.0, 0.05, 0.10, 0.20, 0.30)
+#: truck-heavy congested mix of the mass sweep (60 % trucks by count; the study's MIX has 25 %):
+#: chosen so that four lanes of queued traffic on the 90 m deck carry about 39 % of the deck mass,
+#: enough to reach the top of the sweep by subsets (a project choice, not survey data)
+SWEEP_MIX = {"passenger_car": 0.4, "two_axle_truck": 0.3, "dump_truck": 0.3}
+#: driver reaction time [s] of the braking case (Green 2000: unexpected events, median ≈ 1.5 s)
+REACTION_TIME = 1.5
+#: speed bands [km/h] of the density-matched moving cases (issue 16)
+SPEED_BANDS = {"congested": (5.0, 20.0), "free_flow": (60.0, 80.0), "braking": (60.0, 80.0)}
+#: braking deceleration target [m/s²] of the braking case (≈ 0.7 g, dry-road emergency stop; the
+#: rolling tyre model limits it to μ g)
+BRAKING_DECELERATION = 7.0
+#: the default layout of the v2 study: the designed JRA viaduct (issue 14)
+LAYOUT = "jra_fixed_movable"
+
+
+class PendingModelError(SpecError, NotImplementedError):
+    """A case needs a model that is not built yet (the rolling tyre model of issue 13)."""
+
+
+@dataclass(frozen=True)
+class CaseFamily:
+    """A named, documented family of cases.
+
+    ``traffic``: 'none', 'added_mass', 'vehicles' (multibody), 'held_moving' or 'rolling' (needs the
+    rolling tyre model); ``pending``: the missing model, '' when the family can be run;
+    ``sensitivity``: True for a case kept only as a sensitivity (never reported as the physics);
+    ``sweep``: the family has one case per :data:`SWEEP_FRACTIONS` level."""
+
+    name: str
+    description: str
+    traffic: str
+    pending: str = ""
+    sensitivity: bool = False
+    sweep: bool = False
+
+
+ROLLING_TYRE = ("the rolling tyre model of issue 13 (free longitudinal DOF, slip-based tyre force, "
+                "cruise/brake drivers)")
+
+FAMILIES = {f.name: f for f in (
+    CaseFamily("bridge_alone", "the viaduct without traffic", "none"),
+    CaseFamily("added_mass", "congested standstill traffic as point masses (axle load / g) under the axles",
+               "added_mass"),
+    CaseFamily("parked", "the same vehicles at rest, brakes locked (spring-held tyres = locked-wheel limit)",
+               "vehicles"),
+    CaseFamily("sweep_parked", "parked traffic of 0-30 % of the deck mass (truck-heavy mix)", "vehicles", sweep=True),
+    CaseFamily("sweep_added_mass", "the sweep's vehicles as added mass", "added_mass", sweep=True),
+    CaseFamily("moving_held", "free-flow streams tied by the braked-tyre spring (NOT moving physics)",
+               "held_moving", sensitivity=True),
+    CaseFamily("congested", "parked vehicles and density, crawling at 5-20 km/h", "rolling", pending=ROLLING_TYRE),
+    CaseFamily("free_flow", "parked vehicles and density, at 60-80 km/h", "rolling", pending=ROLLING_TYRE),
+    CaseFamily("braking", "parked vehicles and density at 60-80 km/h, braking at onset + 1.5 s", "rolling",
+               pending=ROLLING_TYRE),
+)}
+#: the families the v2 study runs by default (the moving ones join when issue 13 lands)
+RUNNABLE = tuple(n for n, f in FAMILIES.items() if not f.pending)
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """Settings shared by all cases of one v2 study (SI units).
+
+    Parameters
+    ----------
+    layout : str
+        Layout of :func:`vbi_exudyn.reference_bridge.viaduct` (default the designed
+        ``'jra_fixed_movable'``; its :func:`~vbi_exudyn.reference_bridge.damping` is applied).
+    elements_per_span, duration, dt : see :class:`vbi_exudyn.Scenario`.
+    lanes : int
+        2 or 4 lanes of the parked / added-mass traffic (the sweep always queues 4 lanes).
+    max_per_lane : int, optional
+        Cap on vehicles per lane (quick runs); None fills the lanes.
+    energy : bool
+        Record the energy balance (``OutputSpec(energy=True)``).
+    vertical : bool
+        Apply the record's real vertical component when it has one.
+    """
+
+    layout: str = LAYOUT
+    elements_per_span: int = 6
+    duration: float = 20.0
+    dt: float = 2.0e-3
+    lanes: int = 2
+    max_per_lane: Optional[int] = None
+    energy: bool = True
+    vertical: bool = True
+
+    def __post_init__(self):
+        from ..reference_bridge import LAYOUTS
+
+        if self.layout not in LAYOUTS:
+            raise SpecError("config.layout", self.layout, f"must be one of {LAYOUTS}")
+        if self.lanes not in (2, 4):
+            raise SpecError("config.lanes", self.lanes, "must be 2 or 4")
+        vx.errors.check_positive("config.duration", self.duration)
+        vx.errors.check_positive("config.dt", self.dt)
+        vx.errors.check_count("config.elements_per_span", self.elements_per_span, minimum=1)
+
+    def case_config(self, seed: int) -> C.CaseConfig:
+        """The v1 :class:`~vbi_exudyn.vbi_study.cases.CaseConfig` of the traffic generators."""
+        return C.CaseConfig(layout=self.layout, elements_per_span=self.elements_per_span, duration=self.duration,
+                            dt=self.dt, traffic_seed=int(seed), lanes=self.lanes, max_per_lane=self.max_per_lane)
+
+
+def sweep_case(family: str, fraction: float) -> str:
+    """Case name of a sweep level, e.g. ``sweep_parked_10pct``."""
+    return f"{family}_{int(round(100 * fraction)):02d}pct"
+
+
+def all_cases(families=RUNNABLE, fractions=SWEEP_FRACTIONS) -> Tuple[str, ...]:
+    """Case names of ``families`` (sweep families expanded over ``fractions``)."""
+    out = []
+    for f in families:
+        if f not in FAMILIES:
+            raise SpecError("families", f, f"unknown; valid: {', '.join(FAMILIES)}")
+        fam = FAMILIES[f]
+        out += [sweep_case(fam.name, x) for x in fractions] if fam.sweep else [fam.name]
+    return tuple(out)
+
+
+def family_of(case: str) -> Tuple[CaseFamily, Optional[float]]:
+    """(family, sweep fraction or None) of a case name; SpecError naming the case otherwise."""
+    if case in FAMILIES and not FAMILIES[case].sweep:
+        return FAMILIES[case], None
+    for fam in FAMILIES.values():
+        if fam.sweep and case.startswith(fam.name + "_") and case.endswith("pct"):
+            num = case[len(fam.name) + 1:-3]
+            if num.isdigit() and 0 <= int(num) <= 100:
+                return fam, int(num) / 100.0
+    valid = [n for n, f in FAMILIES.items() if not f.sweep] + [f"{n}_<NN>pct" for n, f in FAMILIES.items() if f.sweep]
+    raise SpecError("case", case, f"is not a case of the v2 study; valid: {', '.join(valid)}")
+
+
+def deck(cfg: StudyConfig):
+    from ..reference_bridge import viaduct
+
+    return viaduct(cfg.layout, elements_per_span=cfg.elements_per_span)
+
+
+def deck_mass(deck_spec) -> float:
+    """Deck mass [kg] = mass per length × length (the girder, not the pier caps)."""
+    return float(deck_spec.mass_per_length) * float(deck_spec.length)
+
+
+def traffic_mass(stream) -> float:
+    return float(sum(tv.placement.vehicle.total_mass for tv in stream))
+
+
+def design_live_load(deck_length: float, carriageway_width: float = 9.0, span: float = 30.0,
+                     g: float = 9.80665) -> dict:
+    """The design live load of the deck as a mass [kg], by two codes.
+
+    * **JRA 2017 Part I §8.2 (B live load)**: p1 = 10 kN/m² (moment) over D = 10 m of the length
+      once, plus p2 = 3.5 kN/m² (span L ≤ 80 m) over the whole length, full intensity over the
+      main loading width 5.5 m and half over the rest of the carriageway.
+    * **EN 1991-2:2003 §4.3.2 (LM1)** with α = 1: notional lanes of 3 m (n = int(w / 3)); UDL
+      q = 9 kN/m² on lane 1, 2.5 kN/m² on the other lanes and the remaining area; tandems of
+      2 × 300, 2 × 200, 2 × 100 kN on lanes 1–3.
+    * **EN 1998-2:2005 §4.1.2(4)P**: the traffic mass in the seismic design situation,
+      ψ2,1 = 0.2 of the LM1 UDL (road bridges with intense traffic).
+
+    Limits: the JRA figures are read from the code as quoted above (p2 for L ≤ 80 m, taking the
+    30 m span as the loading length of the continuous girder); lane widths and the main loading
+    width follow the carriageway given.
+
+    Returns
+    -------
+    dict
+        ``jra_b`` (p1 + p2), ``en1991_lm1_udl``, ``en1991_lm1`` (UDL + tandems),
+        ``en1998_2_seismic`` (0.2 UDL), all in kg.
+    """
+    L = vx.errors.check_positive("deck_length", deck_length)
+    w = vx.errors.check_positive("carriageway_width", carriageway_width)
+    vx.errors.check_positive("span", span)
+    main = min(5.5, w)
+    p2 = 3.5e3 if span <= 80.0 else max(3.0e3, (4.3 - 0.01 * span) * 1e3)
+    line_p2 = p2 * main + 0.5 * p2 * (w - main)
+    line_p1 = 10.0e3 * main + 0.5 * 10.0e3 * (w - main)
+    jra = line_p2 * L + line_p1 * min(10.0, L)
+    n = int(w // 3.0)
+    q = (9.0e3 * 3.0 if n >= 1 else 9.0e3 * w) + 2.5e3 * max(w - 3.0, 0.0)
+    tandem = sum((600.0e3, 400.0e3, 200.0e3)[:n])
+    return {"jra_b": jra / g, "en1991_lm1_udl": q * L / g, "en1991_lm1": (q * L + tandem) / g,
+            "en1998_2_seismic": 0.2 * q * L / g}
+
+
+def sweep_traffic(fraction: float, cfg: StudyConfig, seed: int = 1):
+    """The parked vehicles of a sweep level: four lanes queued with :data:`SWEEP_MIX`, then a
+    seeded random subset whose mass is nearest to ``fraction`` × deck mass (greedy in random order,
+    a vehicle kept when it brings the total closer to the target). Empty for 0.
+
+    SpecError when the full queue cannot carry the target."""
+    f = vx.errors.check_nonnegative("sweep.fraction", fraction)
+    if f > 0.5:
+        raise SpecError("sweep.fraction", fraction, "beyond 0.5 of the deck mass (the design live load is ~0.3)")
+    if f == 0.0:
+        return ()
+    d = deck(cfg)
+    target = f * deck_mass(d)
+    lanes = C.lanes(dataclasses.replace(cfg.case_config(seed), lanes=4))
+    full = tr.standstill(lanes, d.length, seed=seed, mix=SWEEP_MIX)
+    if traffic_mass(full) < target:
+        raise SpecError("sweep.fraction", fraction, f"needs {target / 1e3:.0f} t; four queued lanes carry "
+                        f"{traffic_mass(full) / 1e3:.0f} t")
+    order = np.random.default_rng(10_000 + seed).permutation(len(full))
+    keep, m = [], 0.0
+    for i in order:
+        mi = full[i].placement.vehicle.total_mass
+        if abs(m + mi - target) < abs(m - target):
+            keep.append(int(i))
+            m += mi
+    return tuple(full[i] for i in sorted(keep))
+
+
+def case_traffic(case: str, cfg: StudyConfig, seed: int = 1):
+    """The traffic (TrafficVehicle tuple) of a case and seed; empty for the bridge alone."""
+    fam, frac = family_of(case)
+    if fam.traffic == "none":
+        return ()
+    if fam.sweep:
+        return sweep_traffic(frac, cfg, seed)
+    if fam.traffic == "held_moving":
+        return C.traffic_for("moving", cfg.case_config(seed))
+    if fam.traffic == "rolling":
+        return density_matched_traffic(case, cfg, seed)[0]
+    return C.traffic_for("parked", cfg.case_config(seed))
+
+
+@dataclass(frozen=True)
+class MovingDefinition:
+    """The definition of a density-matched moving case: the parked vehicles (same kinds, same
+    positions at t = 0, same density), each lane's speed [m/s], and for ``braking`` the brake
+    time [s] (record onset + reaction time) and target deceleration [m/s²]. What the rolling tyre
+    model needs to build the scenario."""
+
+    case: str
+    speeds: dict
+    brake_time: Optional[float] = None
+    deceleration: Optional[float] = None
+    inflow: str = "the parked queue pattern repeated upstream at the same spacing (constant density)"
+
+
+def density_matched_traffic(case: str, cfg: StudyConfig, seed: int = 1, record=None):
+    """(vehicles, MovingDefinition) of ``congested``, ``free_flow`` or ``braking``: the parked
+    vehicles of the same seed, one speed per lane drawn from :data:`SPEED_BANDS` (seeded),
+    the brake time = 5 % Arias time of ``record`` + :data:`REACTION_TIME` for ``braking``.
+
+    Limit: free flow at the parked density (2–3 m bumper gaps at 60–80 km/h) is a mass-matched
+    bound, not observed traffic; it isolates the effect of motion from the effect of mass."""
+    fam, _ = family_of(case)
+    if fam.traffic != "rolling":
+        raise SpecError("case", case, "is not a density-matched moving case (congested, free_flow, braking)")
+    parked = C.traffic_for("parked", cfg.case_config(seed))
+    lo, hi = SPEED_BANDS[case]
+    rng = np.random.default_rng(20_000 + seed)
+    speeds = {ln: float(rng.uniform(lo, hi)) / 3.6 for ln in dict.fromkeys(tv.lane.name for tv in parked)}
+    bt = None
+    if case == "braking" and record is not None:
+        from vbi_exudyn.records.intensity import _husid
+
+        h = _husid(record)
+        bt = float(np.interp(0.05, h / h[-1], record.time)) + REACTION_TIME if h[-1] > 0 else REACTION_TIME
+    return parked, MovingDefinition(case, speeds, bt, BRAKING_DECELERATION if case == "braking" else None)
+
+
+def build(case: str, *, record, cfg: Optional[StudyConfig] = None, seed: int = 1, vertical=None,
+          name: Optional[str] = None) -> vx.Scenario:
+    """The scenario of ``case`` under ``record`` (longitudinal GroundMotion; None: no earthquake)
+    and ``vertical`` (its real vertical component, used when ``cfg.vertical``), traffic ``seed``.
+
+    Raises :class:`PendingModelError` for the density-matched moving cases (their model is the
+    rolling tyre model of issue 13); SpecError for an unknown case."""
+    cfg = cfg or StudyConfig()
+    fam, frac = family_of(case)
+    if fam.pending:
+        raise PendingModelError("case", case, f"needs {fam.pending}, which is not built yet; its definition "
+                                "(vehicles, speeds, brake time) is density_matched_traffic(); the spring-held "
+                                "sensitivity case is 'moving_held'")
+    from ..reference_bridge import damping
+
+    d = deck(cfg)
+    stream = case_traffic(case, cfg, seed)
+    kw = {}
+    if fam.traffic == "added_mass":
+        if stream:
+            kw["point_masses"] = C.added_masses(stream, d)
+    elif stream:
+        kw["vehicles"] = tuple(tv.placement for tv in stream)
+    if record is not None:
+        kw["excitation"] = vx.Excitation.uniform(**dict(zip(("longitudinal", "vertical"), prepare_pair(
+            record, vertical if cfg.vertical else None, cfg.duration))))
+    xs = d.support_positions
+    pts = tuple(0.5 * (xs[i] + xs[i + 1]) for i in range(len(xs) - 1))
+    return vx.Scenario(deck=d, duration=cfg.duration, dt=cfg.dt, damping=damping(cfg.layout),
+                       outputs=vx.OutputSpec(deck_points=pts, energy=cfg.energy), name=name or case, **kw)
+
+
+def prepare_pair(horizontal, vertical, duration: float):
+    """(horizontal, vertical or None) cut to the same ``duration`` window (the horizontal's, see
+    :func:`~vbi_exudyn.vbi_study.cases.prepare_record`); the vertical is resampled to the
+    horizontal's time step when it differs (both components of one station start together)."""
+    start = C.record_window(horizontal, duration)
+    h = C.window(horizontal, start, duration)
+    if vertical is None:
+        return h, None
+    v = vertical if math.isclose(vertical.dt, horizontal.dt) else vertical.resampled(horizontal.dt)
+    v = C.window(v, start, duration)
+    n = min(h.npts, v.npts)
+    return (h.trimmed(0.0, (n - 1) * h.dt) if h.npts > n else h), (v.trimmed(0.0, (n - 1) * v.dt) if v.npts > n else v)
+
+
+def describe(cfg: Optional[StudyConfig] = None, seed: int = 1) -> list:
+    """One row per family: name, what it is, status (runnable / sensitivity / pending: model),
+    traffic mass [t] and its fraction of the deck mass for ``seed`` (sweep: the range)."""
+    cfg = cfg or StudyConfig()
+    dm = deck_mass(deck(cfg))
+    rows = []
+    for fam in FAMILIES.values():
+        if fam.sweep:
+            ms = [traffic_mass(sweep_traffic(f, cfg, seed)) for f in SWEEP_FRACTIONS]
+            mass = " / ".join(f"{m / 1e3:.0f}" for m in ms)
+            frac = " / ".join(f"{100 * m / dm:.1f}" for m in ms)
+        elif fam.traffic == "none":
+            mass, frac = "0", "0"
+        else:
+            m = traffic_mass(case_traffic(fam.name, cfg, seed))
+            mass, frac = f"{m / 1e3:.1f}", f"{100 * m / dm:.1f}"
+            if fam.traffic == "held_moving":
+                mass += " (whole stream over the record; far less on the deck at a time)"
+        status = f"pending: {fam.pending}" if fam.pending else ("sensitivity only" if fam.sensitivity else "runs")
+        rows.append({"family": fam.name, "description": fam.description, "status": status,
+                     "traffic_t": mass, "percent_of_deck_mass": frac})
+    return rows
+
+
+__all__ = ["FAMILIES", "RUNNABLE", "SWEEP_FRACTIONS", "SWEEP_MIX", "CaseFamily", "StudyConfig", "PendingModelError",
+           "MovingDefinition", "all_cases", "build", "case_traffic", "deck_mass", "density_matched_traffic",
+           "describe", "design_live_load", "family_of", "sweep_case", "sweep_traffic", "traffic_mass"]

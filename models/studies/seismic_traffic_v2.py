@@ -1,0 +1,244 @@
+"""The seismic traffic study, version 2 (issue 16): traffic against the bridge alone on the designed
+JRA viaduct, with scaled record suites, traffic seeds, statistics, per-component outputs, energy
+partition, modal explanation, IDA and fragilities.
+
+Usage (from the checkout)::
+
+    python models/studies/seismic_traffic_v2.py --out docs/studies/traffic_v2_small --quick
+    python models/studies/seismic_traffic_v2.py --out DIR [--suite p695_far_field] [--limit N]
+        [--families bridge_alone,added_mass,parked,sweep_parked,moving_held] [--seeds 3]
+        [--levels 0.25,0.5,1,1.5,2] [--workers 2] [--resume] [--records DIR]
+
+Writes ``DIR/report.md`` (+ PNG figures), ``DIR/table.csv`` (one row per run), ``DIR/statistics.csv``,
+``DIR/modal.json`` and one JSON (+ NPZ histories for the first two motions) per run in
+``DIR/runs/`` (``--resume`` reuses them). Prints the wall time and the runs per minute, and the
+extrapolation to 40 records × 6 cases × 3 seeds.
+
+Traffic seeds: every traffic case runs ``--seeds`` seeds per record (default 3); the bridge alone
+and the 0 % sweep level have no traffic and run once. Why 3: the seed only rearranges the
+vehicle mix and gaps of a queue of the same density; the within-record log dispersion over the
+seeds (β_seed, reported) is small against the record-to-record one (β), and the variance of a
+record's mean log ratio is β_seed² / n_seeds, so 3 seeds cut the seed noise to 58 % of one
+seed's at 3× the cost; more seeds would refine a term that is already the small one (the
+report prints both β so the choice can be checked on every run).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+import vbi_exudyn as vx
+from vbi_exudyn.errors import SpecError
+from vbi_exudyn.vbi_study import use_models_dir
+
+use_models_dir(Path(__file__).resolve().parents[1])
+
+from vbi_exudyn.vbi_study import comparison, energy, families as F, intensity as I  # noqa: E402
+
+PARAMETERS = {"suite": "p695_far_field", "limit": 0, "families": "bridge_alone,added_mass,parked,sweep_parked,"
+              "sweep_added_mass,moving_held", "fractions": "0,0.05,0.1,0.2,0.3", "seeds": 3, "levels": "1",
+              "ida_families": "bridge_alone,parked", "duration": 20.0, "dt": 2.0e-3, "elements_per_span": 6,
+              "layout": "jra_fixed_movable", "lanes": 2, "max_per_lane": 0, "vertical": True}
+QUICK = {"suite": "quick", "duration": 4.0, "elements_per_span": 4, "max_per_lane": 2, "seeds": 1,
+         "families": "bridge_alone,added_mass,parked,sweep_parked,moving_held", "fractions": "0,0.1"}
+HISTORY_CHANNELS = ("pier/*/top/ux_rel", "pier/*/hinge/rotation", "pier/*/hinge/moment", "bearing/*/ux_rel")
+#: target of the benchmark's extrapolation (issue 16)
+FULL = {"records": 40, "cases": 6, "seeds": 3}
+
+
+def config(p) -> F.StudyConfig:
+    return F.StudyConfig(layout=p["layout"], elements_per_span=int(p["elements_per_span"]),
+                         duration=float(p["duration"]), dt=float(p["dt"]), lanes=int(p["lanes"]),
+                         max_per_lane=int(p["max_per_lane"]) or None, vertical=bool(p["vertical"]))
+
+
+def _floats(s):
+    return tuple(float(x) for x in str(s).split(",") if x.strip())
+
+
+def case_list(p):
+    fams = [f for f in str(p["families"]).split(",") if f]
+    return F.all_cases(fams, _floats(p["fractions"]))
+
+
+def jobs_of(p, recs):
+    """One job per (motion, level, case, seed): the main level runs every case, the other IDA
+    levels the ``ida_families``; cases without traffic run one seed."""
+    levels = _floats(p["levels"])
+    main = 1.0 if 1.0 in levels else levels[0]
+    ida = [c for c in case_list(p) if c in str(p["ida_families"]).split(",")]
+    out = []
+    for sr in recs:
+        for lvl in levels:
+            for case in (case_list(p) if lvl == main else ida):
+                has_traffic = bool(F.case_traffic(case, config(p), 1)) if case.startswith("sweep_") else case != "bridge_alone"
+                for seed in (range(1, int(p["seeds"]) + 1) if has_traffic else (1,)):
+                    out.append({"motion": sr, "level": lvl, "case": case, "seed": seed})
+    return out
+
+
+def _stem(j):
+    return f"{j['motion'].name}@x{j['level']:g}__{j['case']}__s{j['seed']}"
+
+
+def _init_worker():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C belongs to the study process
+
+
+def run_one(args):
+    """Run one job, write runs/<stem>.json (+ .npz histories when asked); return its table row."""
+    job, p, out_dir, keep_history = args
+    run_dir = Path(out_dir) / "runs"
+    js = run_dir / f"{_stem(job)}.json"
+    if p.get("_resume") and js.is_file():
+        return dict(json.loads(js.read_text()), resumed=True)
+    sr = job["motion"].scaled(job["level"]) if job["level"] != 1.0 else job["motion"]
+    sc = F.build(job["case"], record=sr.horizontal, vertical=sr.vertical, cfg=config(p), seed=job["seed"],
+                 name=_stem(job))
+    t0 = time.perf_counter()
+    try:
+        res = vx.simulate(sc)
+        m = comparison.metrics(res)
+        m["complete"] = bool(res.complete)
+    except vx.SolveError as e:
+        res = e.partial_results
+        m = comparison.metrics(res, failed=True) if res is not None else {"valid": False, "stopped": ""}
+        m["complete"] = False
+        m["error"] = str(e)
+    wall = time.perf_counter() - t0
+    if res is not None:
+        m.update(energy.partition(res))
+        for pier, v in (res.meta.get("piers") or {}).items():
+            m[f"damage_state_{pier}"] = v["damage_state"]
+    fam, frac = F.family_of(job["case"])
+    m.update(record=f"{sr.name}@x{job['level']:g}", motion=sr.name, level=job["level"], case=job["case"],
+             family=fam.name if not fam.sweep else job["case"], sweep_fraction=frac, traffic_seed=job["seed"],
+             sa_t1_g=sr.sa_t1_g, vertical=sr.vertical is not None, wall_time_s=wall,
+             traffic_mass_t=F.traffic_mass(F.case_traffic(job["case"], config(p), job["seed"])) / 1e3)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    if res is not None and keep_history:
+        every = max(1, int(round(0.01 / sc.dt)))
+        arrs = {"time": res.time[::every]}
+        for pat in HISTORY_CHANNELS:
+            for n in res.names(pat):
+                arrs[n] = res[n][::every]
+        np.savez_compressed(run_dir / f"{_stem(job)}.npz", **{k.replace("/", "|"): v for k, v in arrs.items()})
+    js.write_text(json.dumps(m, default=float, indent=1))
+    return m
+
+
+def run_study(out_dir, *, workers=None, resume=False, quick=False, **overrides):
+    """Run every job, then write the report; returns (table DataFrame, benchmark dict)."""
+    import pandas as pd
+
+    p = dict(PARAMETERS)
+    if quick:
+        p.update(QUICK)
+    for k, v in overrides.items():
+        if k not in PARAMETERS:
+            raise SpecError("study parameter", k, f"unknown; valid: {', '.join(PARAMETERS)}")
+        p[k] = type(PARAMETERS[k])(v)
+    p["_resume"] = resume
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    cfg = config(p)
+    cases = case_list(p)
+    for c in cases:  # every case is checked (and a pending one raises) before any run starts
+        F.build(c, record=None, cfg=cfg)
+    recs = I.suite(p["suite"], limit=int(p["limit"]) or None, vertical=bool(p["vertical"]), layout=p["layout"])
+    jobs = jobs_of(p, recs)
+    first = {sr.name for sr in recs[:2]}
+    args = [(j, p, str(out), j["motion"].name in first and j["level"] == 1.0) for j in jobs]
+    t0 = time.perf_counter()
+    rows = []
+
+    def show(m):
+        print(f"  {m['record']:<22} {m['case']:<24} s{m['traffic_seed']} {m['wall_time_s']:6.1f} s", flush=True)
+
+    if workers and workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=workers, initializer=_init_worker) as ex:
+            for m in ex.map(run_one, args):
+                rows.append(m)
+                show(m)
+    else:
+        for a in args:
+            m = run_one(a)
+            rows.append(m)
+            show(m)
+    wall = time.perf_counter() - t0
+    df = comparison.with_ratios(pd.DataFrame(rows))
+    df.to_csv(out / "table.csv", index=False)
+    bench = benchmark(df, wall, workers or 1, len(cases))
+    from vbi_exudyn.vbi_study import report_v2
+
+    report_v2.write(out, df=df, params=p, recs=recs, cases=cases, bench=bench, cfg=cfg)
+    return df, bench
+
+
+def benchmark(df, wall: float, workers: int, n_cases: int) -> dict:
+    """Wall time, runs per minute and the extrapolation to :data:`FULL` (same mean run time)."""
+    n = len(df)
+    rt = df["wall_time_s"].astype(float)
+    per_case = df.groupby("case")["wall_time_s"].mean().to_dict()
+    resumed = int(df["resumed"].fillna(False).astype(bool).sum()) if "resumed" in df else 0
+    b = {"runs": n, "workers": workers, "wall_time_s": wall, "runs_per_minute": 60.0 * n / wall if wall > 0 else float("nan"),
+         "sum_run_time_s": float(rt.sum()), "mean_run_time_s": float(rt.mean()), "per_case_s": per_case,
+         "resumed": resumed, "throughput_from": "this invocation's wall time"}
+    if resumed:  # runs read back: the invocation's wall time says nothing; use the runs' own times
+        b["runs_per_minute"] = 60.0 * n * workers / b["sum_run_time_s"] if b["sum_run_time_s"] > 0 else float("nan")
+        b["throughput_from"] = f"the stored run times ({resumed} of {n} runs resumed), sum / workers"
+    n_full = FULL["records"] * (1 + (FULL["cases"] - 1) * FULL["seeds"])  # bridge alone once per record
+    # the throughput of this run, applied to the full grid (its cases' mean run time)
+    b["full_runs"] = n_full
+    b["full_estimate_h"] = n_full * b["mean_run_time_s"] / max(workers, 1) / 3600.0
+    return b
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--resume", action="store_true")
+    ap.add_argument("--workers", type=int, default=None)
+    ap.add_argument("--records", default=None, help="directory of the shared real records (for recorded verticals)")
+    for k in ("suite", "limit", "families", "fractions", "seeds", "levels", "ida_families", "duration", "dt",
+              "elements_per_span", "layout", "max_per_lane"):
+        ap.add_argument(f"--{k.replace('_', '-')}", dest=k, default=None)
+    a = ap.parse_args(argv)
+    if a.records is not None:
+        import os
+
+        from vbi_exudyn.records.locate import ENV_VAR, records_dir
+
+        try:
+            os.environ[ENV_VAR] = str(records_dir(a.records))
+        except SpecError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+    ov = {k: getattr(a, k) for k in PARAMETERS if getattr(a, k, None) is not None}
+    try:
+        df, b = run_study(a.out, workers=a.workers, resume=a.resume, quick=a.quick, **ov)
+    except (SpecError, vx.RecordFormatError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"interrupted; finished runs are in {Path(a.out) / 'runs'}; rerun with --resume", file=sys.stderr)
+        return 130
+    print(f"wall time {b['wall_time_s']:.1f} s for {b['runs']} runs with {b['workers']} worker(s): "
+          f"{b['runs_per_minute']:.2f} runs/min; the full study ({FULL['records']} records x {FULL['cases']} cases x "
+          f"{FULL['seeds']} seeds = {b['full_runs']} runs at this mean run time {b['mean_run_time_s']:.1f} s) "
+          f"would take about {b['full_estimate_h']:.1f} h")
+    print(f"wrote {Path(a.out) / 'report.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,135 @@
+"""The claims of the published ABAQUS+MATLAB study against our results (issue 16, item 8).
+
+The published study (the seed of this project) claims that moving vehicles
+
+1. may increase the pier-top longitudinal displacement and the pier-base plastic deformation;
+2. reduce the pier-top acceleration and the bearing relative displacement;
+3. act as dampers;
+4. excite the in-phase coupled modes less than the bridge-alone mode;
+5. let out-of-phase modes dissipate energy otherwise dissipated by the bearings.
+
+:func:`claims_table` answers each with our numbers: the geometric-mean ratio to the bridge
+alone with its bootstrap CI and Wilcoxon p (from :func:`vbi_exudyn.vbi_study.statistics.ratio_statistics`),
+for the cases that exist. Claims about *moving* vehicles are "pending the rolling tyre model
+(issue 13)": the spring-held ``moving_held`` case is shown only as the sensitivity it is, and the
+parked / added-mass cases show what the traffic's mass and parked dynamics do.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+PENDING = "pending the rolling tyre model (issue 13)"
+
+CLAIMS = (
+    ("1", "Moving vehicles may increase pier-top longitudinal displacement and pier-base plastic deformation",
+     ("pier_top_ux_P1", "residual_drift_P1", "displacement_ductility_P1")),
+    ("2", "They reduce pier-top acceleration and bearing relative displacement",
+     ("pier_top_ax_P1", "bearing_ux_P2")),
+    ("3", "Vehicles act as dampers", ("energy_vehicles_share", "zeta_change")),
+    ("4", "In-phase modes are excited less than the bridge-alone mode", ("in_phase_demand",)),
+    ("5", "Out-of-phase modes dissipate energy otherwise dissipated by bearings",
+     ("energy_friction", "energy_hinges")),
+)
+
+
+def _stat(stats, metric, case):
+    for r in stats:
+        if r["metric"] == metric and r["case"] == case:
+            return r
+    return None
+
+
+def fmt_ratio(r) -> str:
+    """"×1.012 (95 % CI 0.99–1.03; p = 0.21, 40 records)" from a statistics row."""
+    if r is None or not math.isfinite(r["geometric_mean"]):
+        return "–"
+    s = f"×{r['geometric_mean']:.3f}"
+    ci = f"95 % CI {r['ci_low']:.3f}–{r['ci_high']:.3f}; " if math.isfinite(r["ci_low"]) else "no CI (< 5 records); "
+    p = f"p = {r['p_value']:.2g}" if math.isfinite(r["p_value"]) else "no test"
+    return f"{s} ({ci}{p}, {r['n_records']} rec × {r['n_seeds']} seeds)"
+
+
+def _word(r) -> str:
+    if r is None or not math.isfinite(r["geometric_mean"]):
+        return "no data"
+    if not r["significant"]:
+        return "not significant"
+    return "significant increase" if r["geometric_mean"] > 1 else "significant decrease"
+
+
+def claims_table(stats, *, modal=None, energy_rows=None, cases=("parked", "added_mass", "moving_held")) -> list:
+    """Rows {claim, published, ours, why} of the claims table.
+
+    ``stats``: rows of :func:`~vbi_exudyn.vbi_study.statistics.ratio_statistics` (metrics of
+    :data:`CLAIMS`, energy ratios included); ``modal``: the study's modal.json dict (governing
+    mode per case, spectral demand); ``energy_rows``: :func:`vbi_exudyn.vbi_study.energy.partition_table`."""
+    stats = list(stats)
+    have = {r["case"] for r in stats}
+    cases = [c for c in cases if c in have]
+    out = []
+
+    def per_case(metrics):
+        parts = []
+        for c in cases:
+            for m in metrics:
+                r = _stat(stats, m, c)
+                if r is not None and r["n_records"] > 0:
+                    lab = f"{c} (sensitivity, spring-held)" if c == "moving_held" else c
+                    parts.append(f"{lab} `{m}` {fmt_ratio(r)}: {_word(r)}")
+        return "; ".join(parts) or "–"
+
+    out.append({"claim": "1", "published": CLAIMS[0][1], "ours": f"{PENDING}. Today: " + per_case(CLAIMS[0][2]),
+                "why": "Parked and added-mass traffic change the demand through the mass it adds to the deck "
+                       "carried by the fixed pier P1 (period shift, see the modal section); whether motion adds "
+                       "anything needs rolling tyres. The held-spring case drags the vehicles with the deck like "
+                       "parked ones, so it measures mass, not motion."})
+    out.append({"claim": "2", "published": CLAIMS[1][1], "ours": f"{PENDING}. Today: " + per_case(CLAIMS[1][2]),
+                "why": "Acceleration per pier: P1 carries the deck, P2 sits on a sliding bearing and is nearly "
+                       "uncoupled, so the old maximum over both piers was set by P2. The movable bearing P2 "
+                       "displacement follows the fixed pier's drift."})
+    ev = [r for r in (energy_rows or []) if r["case"] in cases]
+    evtxt = "; ".join(f"{r['case']}: tyres {100 * r['tyres']:.1f} %, suspensions {100 * r['suspensions']:.2f} % "
+                      f"of the input" for r in ev) or "no energy data"
+    zt = ""
+    gpc = (modal or {}).get("governing_per_case", {}).get("x") or []
+    if gpc:
+        zt = "; governing longitudinal mode damping change " + ", ".join(
+            f"{r['case']} {100 * r['zeta_change']:+.2f} points (T shift {100 * r['T_shift']:+.1f} %)" for r in gpc[1:])
+    out.append({"claim": "3", "published": CLAIMS[2][1], "ours": f"{PENDING} for moving vehicles. Parked: {evtxt}{zt}",
+                "why": "Parked vehicles with locked wheels dissipate by sliding at μN when the deck acceleration "
+                       "exceeds about μg; their suspensions barely work longitudinally. A rolling tyre's lateral "
+                       "slip damping (issue 13) is the physical basis of the claim and is not modelled yet."})
+    dem = (modal or {}).get("spectral_demand") or []
+    txt4 = "no modal demand data"
+    if dem:
+        labels = list(dict.fromkeys(r["mode"] for r in dem))
+        recs = list(dict.fromkeys(r["record"] for r in dem))
+        from .statistics import bootstrap_ci, wilcoxon_test
+
+        parts = []
+        a = np.array([next(x for x in dem if x["record"] == r and x["mode"] == labels[0])["psa_meff_g"] for r in recs])
+        for lab in labels[1:]:
+            b = np.array([next(x for x in dem if x["record"] == r and x["mode"] == lab)["psa_meff_g"] for r in recs])
+            if not (np.all(a > 0) and np.all(b > 0)):
+                continue
+            y = np.log(b / a)
+            lo, hi = bootstrap_ci(y)
+            _, p = wilcoxon_test(y)
+            ci = f"95 % CI {math.exp(lo):.3f}–{math.exp(hi):.3f}" if math.isfinite(lo) else "no CI (< 5 records)"
+            pp = f"Wilcoxon p = {p:.2g}" if math.isfinite(p) else "no test"
+            parts.append(f"{lab} ×{math.exp(y.mean()):.3f} ({ci}; {pp}, {len(recs)} records)")
+        if parts:
+            txt4 = ("parked traffic, modal base-shear demand M*/M·PSa(T_n, ζ_n) over that of the bridge-alone "
+                    "governing mode: " + "; ".join(parts))
+    out.append({"claim": "4", "published": CLAIMS[3][1], "ours": txt4 + f"; moving traffic {PENDING}",
+                "why": "The in-phase partner is the bridge mode made heavier (longer period, its effective mass "
+                       "shared with the out-of-phase partner); whether it is excited less depends on where T falls "
+                       "on each record's spectrum at the mode's own damping, not on a general rule."})
+    out.append({"claim": "5", "published": CLAIMS[4][1], "ours": f"{PENDING}. Today: " + per_case(CLAIMS[4][2]),
+                "why": "The energy the friction bearings and hinges dissipate with parked traffic against the bridge "
+                       "alone (ratios of dissipated energies); the tyres' share is in claim 3. The out-of-phase "
+                       "vehicle modes can only take bearing energy if the vehicles dissipate, which today is "
+                       "locked-wheel sliding only."})
+    return out

@@ -37,6 +37,7 @@ state per case is the censored lognormal MLE of :func:`vbi_exudyn.study.fragilit
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Optional, Tuple
@@ -116,13 +117,22 @@ def _station_vertical(subset: str, rid, horizontal, factor: float):
     return h.scaled(factor), tc.v.scaled(factor), f"recorded ({st}, horizontal from the same station)"
 
 
+@functools.lru_cache(maxsize=8)
+def _scaled_set(name: str, T1: float):
+    """The scaled set of a suite (cached per process: the set median needs every record's spectrum)."""
+    from vbi_exudyn.records.scaling import jra_scaled_set, p695_scaled_set
+    from vbi_exudyn.records.spectra import jra2017_level2
+
+    if name == "p695_far_field":
+        return tuple(p695_scaled_set("far_field", T1=T1, target=jra2017_level2(eq_type="II", ground="II"),
+                                     component="both"))
+    return tuple(jra_scaled_set("far_field", T1=T1, eq_type=name[-2:].strip("_"), ground="II"))
+
+
 def suite(name: str, *, T1: Optional[float] = None, limit: Optional[int] = None, vertical: bool = True,
           layout: str = "jra_fixed_movable") -> Tuple[StudyRecord, ...]:
     """The motions of suite ``name`` (:data:`SUITES`), scaled at ``T1`` (default :func:`viaduct_T1`).
     ``limit``: the first n motions (records in set order, component a before b)."""
-    from vbi_exudyn.records.scaling import jra_scaled_set, p695_scaled_set
-    from vbi_exudyn.records.spectra import jra2017_level2
-
     if name not in SUITES:
         raise SpecError("records.suite", name, f"must be one of {SUITES}")
     if limit is not None and (isinstance(limit, bool) or int(limit) < 1):
@@ -134,10 +144,7 @@ def suite(name: str, *, T1: Optional[float] = None, limit: Optional[int] = None,
         gm = default_record("horizontal").trimmed(3.0, 7.0)
         return (StudyRecord("jra_L2_short", gm, None, 1.0, _sa_g(gm, T1), name,
                             "none (the built-in vertical is synthetic)"),)[:limit]
-    if name == "p695_far_field":
-        sets = p695_scaled_set("far_field", T1=T1, target=jra2017_level2(eq_type="II", ground="II"), component="both")
-    else:
-        sets = jra_scaled_set("far_field", T1=T1, eq_type=name[-2:].strip("_"), ground="II")
+    sets = _scaled_set(name, T1)
     out = []
     for sr in sets:
         for comp, gm in zip("ab", sr.components):

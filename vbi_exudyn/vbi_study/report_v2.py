@@ -242,7 +242,13 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
         pd.DataFrame(S_frame).to_csv(out / "statistics.csv", index=False)
     except ImportError:  # pragma: no cover
         pass
-    mi = modal if modal is not None else modal_info(cfg, recs)
+    key = json.dumps({"config": repr(cfg), "records": [sr.name for sr in recs], "suite": params["suite"]})
+    mi = modal
+    if mi is None and params.get("_resume") and (out / "modal.json").is_file():  # same model and records: reuse
+        old = json.loads((out / "modal.json").read_text())
+        mi = old if old.get("_key") == key else None
+    if mi is None:
+        mi = dict(modal_info(cfg, recs), _key=key)
     (out / "modal.json").write_text(json.dumps(mi, indent=1, default=float))
     sub, main_level = _main(df)
     n_rec = int(sub["motion"].nunique())

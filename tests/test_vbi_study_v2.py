@@ -1,0 +1,96 @@
+"""The traffic study v2 end to end: a two-record quick study (FEMA P695 far-field #1 a/b, scaled at
+T1, 3 s windows), its statistics against scipy.stats and a hand enumeration on fixed data, the
+energy partition closing for every case, the 0 % sweep level equal to the bridge alone, per-pier
+outputs, and the report's claims table, limits and wall times."""
+from __future__ import annotations
+
+import importlib.util
+import itertools
+import math
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from vbi_exudyn.vbi_study import statistics as S
+
+#: fixed log ratios (12 records): the statistics code against scipy and a hand enumeration
+Y = np.array([0.031, -0.012, 0.054, 0.020, -0.007, 0.043, 0.015, 0.061, -0.020, 0.027, 0.009, 0.038])
+
+
+def test_statistics_against_scipy_and_by_hand_on_fixed_data():
+    # bootstrap: the same BCa with the same generator as scipy.stats.bootstrap directly
+    lo, hi = S.bootstrap_ci(Y, seed=7)
+    kw = {"rng": np.random.default_rng(7)}
+    try:
+        ref = stats.bootstrap((Y,), np.mean, confidence_level=0.95, method="BCa", n_resamples=S.N_RESAMPLES,
+                              vectorized=True, **kw)
+    except TypeError:  # older scipy: random_state
+        ref = stats.bootstrap((Y,), np.mean, confidence_level=0.95, method="BCa", n_resamples=S.N_RESAMPLES,
+                              vectorized=True, random_state=np.random.default_rng(7))
+    assert (lo, hi) == pytest.approx((ref.confidence_interval.low, ref.confidence_interval.high), rel=1e-12)
+    # ... and close to the normal-theory t interval of the mean (12 values): measured within 0.004 of it
+    t = stats.t.ppf(0.975, len(Y) - 1) * Y.std(ddof=1) / math.sqrt(len(Y))
+    assert lo == pytest.approx(Y.mean() - t, abs=0.006) and hi == pytest.approx(Y.mean() + t, abs=0.006)
+    # Wilcoxon: scipy, and the exact null distribution enumerated by hand (2^12 sign patterns)
+    w, p = S.wilcoxon_test(Y)
+    r = stats.wilcoxon(Y)
+    assert (w, p) == pytest.approx((r.statistic, r.pvalue), rel=1e-14)
+    ranks = stats.rankdata(np.abs(Y))
+    w_plus = ranks[Y > 0].sum()
+    n = len(Y)
+    sums = np.array(list(itertools.product((0, 1), repeat=n)), dtype=float) @ ranks  # W+ of every sign pattern
+    mu = n * (n + 1) / 4
+    p_hand = np.mean(np.abs(sums - mu) >= abs(w_plus - mu) - 1e-12)
+    assert p == pytest.approx(p_hand, rel=1e-12)
+    assert min(w_plus, n * (n + 1) / 2 - w_plus) == w
+
+
+@pytest.mark.slow
+def test_two_record_quick_study(tmp_path):
+    """2 records x 6 cases (bridge alone, added mass, parked, sweep 0 % and 5 %, moving_held), 2.5 s
+    windows: ~60-120 s on a loaded 2-core machine."""
+    pytest.importorskip("pandas")
+    from vbi_exudyn.vbi_study import MODELS_DIR
+
+    spec = importlib.util.spec_from_file_location("stv2", MODELS_DIR / "studies" / "seismic_traffic_v2.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    df, bench = mod.run_study(tmp_path, quick=True, suite="p695_far_field", limit=2, duration=2.5,
+                              families="bridge_alone,added_mass,parked,sweep_parked,moving_held", fractions="0,0.05")
+    assert df["motion"].nunique() == 2 and len(df) == 12
+    # the energy partition closes for every run (issue 16: <= 2 % of the peak input); measured ~1e-4
+    assert (df["energy_closure"] <= 0.02).all(), df[["record", "case", "energy_closure"]]
+    shares = sum(df[f"energy_{k}_share"] for k in ("hinges", "bearings", "friction", "damping", "suspensions",
+                                                     "tyres", "stored", "balance_error"))
+    assert np.allclose(shares, 1.0, rtol=1e-10)
+    # 0 % sweep = bridge alone, every metric exactly
+    for rec in df["record"].unique():
+        a = df[(df["record"] == rec) & (df["case"] == "bridge_alone")].iloc[0]
+        z = df[(df["record"] == rec) & (df["case"] == "sweep_parked_00pct")].iloc[0]
+        for k in ("pier_top_ux_P1", "pier_top_ax_P1", "pier_top_ax_P2", "bearing_ux_P2", "energy_input", "drift_P1"):
+            assert z[k] == a[k], k
+    # per pier: the aggregated maximum is the larger pier's
+    for r in df.to_dict("records"):
+        assert r["pier_top_ax_max"] == max(r["pier_top_ax_P1"], r["pier_top_ax_P2"])
+        assert r["damage_state_P1"] in ("elastic", "yielded", "beyond_allowable", "beyond_ultimate")
+        assert r["base_shear_P1"] > 0 and r["bearing_force_P2"] > 0
+    # statistics of the study's own table against numpy / scipy
+    st = S.ratio_statistics(df, ["pier_top_ax_P1"], ["parked"], as_frame=False)[0]
+    a = df[df["case"] == "bridge_alone"].set_index("record")["pier_top_ax_P1"]
+    b = df[df["case"] == "parked"].set_index("record")["pier_top_ax_P1"]
+    y = np.log(b / a.reindex(b.index)).to_numpy()
+    assert st["geometric_mean"] == pytest.approx(np.exp(y.mean()), rel=1e-13)
+    assert st["p_value"] == pytest.approx(stats.wilcoxon(y).pvalue, rel=1e-14)
+    txt = (tmp_path / "report.md").read_text()
+    for s in ("## Claims of the published ABAQUS+MATLAB study", "pending the rolling tyre model (issue 13)",
+              "## Limits", "This is a **small run**", "sum of run wall times [s]", "## Energy partition",
+              "## Traffic-mass sweep", "## Case families", "PendingModelError", "sensitivity"):
+        assert s in txt, s
+    assert txt.count("| 1 | Moving vehicles may increase") == 1 and "| 5 | Out-of-phase modes" in txt
+    assert bench["runs"] == 12 and bench["runs_per_minute"] > 0 and bench["full_runs"] == 40 * 16
+    # a resumed rerun reads the runs back: the throughput comes from the stored run times, not ~0 s
+    df2, b2 = mod.run_study(tmp_path, quick=True, suite="p695_far_field", limit=2, duration=2.5, resume=True,
+                            families="bridge_alone,added_mass,parked,sweep_parked,moving_held", fractions="0,0.05")
+    assert b2["resumed"] == 12 and b2["runs_per_minute"] == pytest.approx(60 * 12 / df2["wall_time_s"].sum(), rel=1e-9)
+    assert (tmp_path / "statistics.csv").stat().st_size > 1000

@@ -155,3 +155,15 @@ def test_energy_partition_against_the_engine_balance(rec):
     assert math.isclose(sum(p[f"energy_{k}_share"] for k in E.TERMS), 1.0, rel_tol=1e-12)
     res.meta.pop("energy")
     assert E.partition(res) == {}
+
+
+def test_held_longitudinal_frequencies_by_hand():
+    """The held trucks' longitudinal mode (1e6 N/m per axle, library data) sits at ~1.9 Hz, next to
+    the sliding T1 = 0.546 s (1.83 Hz): the tuned-mass-damper effect the report names."""
+    c = F.StudyConfig(elements_per_span=4)
+    st = F.sweep_traffic(0.3, c)
+    f = F.held_longitudinal_frequencies(st)
+    assert f["two_axle_truck"] == pytest.approx(math.sqrt(2 * 1.0e6 / 13600.0) / (2 * math.pi), rel=1e-12)
+    assert f["dump_truck"] == pytest.approx(math.sqrt(3 * 1.0e6 / 20000.0) / (2 * math.pi), rel=1e-12)
+    assert f["passenger_car"] == pytest.approx(math.sqrt(2 * 5.0e5 / 1611.0) / (2 * math.pi), rel=1e-12)
+    assert abs(f["dump_truck"] * 0.546 - 1.0) < 0.08  # within 8 % of the bridge's sliding frequency

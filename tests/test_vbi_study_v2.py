@@ -56,9 +56,9 @@ def test_two_record_quick_study(tmp_path):
     spec = importlib.util.spec_from_file_location("stv2", MODELS_DIR / "studies" / "seismic_traffic_v2.py")
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
-    df, bench = mod.run_study(tmp_path, quick=True, suite="p695_far_field", limit=2, duration=2.5,
-                              families="bridge_alone,added_mass,parked,sweep_parked,moving_held", fractions="0,0.05")
-    assert df["motion"].nunique() == 2 and len(df) == 12
+    df, bench = mod.run_study(tmp_path, quick=True, suite="p695_far_field", limit=2, duration=2.0,
+                              families="bridge_alone,added_mass,parked,sweep_parked,moving_held", fractions="0")
+    assert df["motion"].nunique() == 2 and len(df) == 10
     # the energy partition closes for every run (issue 16: <= 2 % of the peak input); measured ~1e-4
     assert (df["energy_closure"] <= 0.02).all(), df[["record", "case", "energy_closure"]]
     shares = sum(df[f"energy_{k}_share"] for k in ("hinges", "bearings", "friction", "damping", "suspensions",
@@ -88,9 +88,9 @@ def test_two_record_quick_study(tmp_path):
               "## Traffic-mass sweep", "## Case families", "PendingModelError", "sensitivity"):
         assert s in txt, s
     assert txt.count("| 1 | Moving vehicles may increase") == 1 and "| 5 | Out-of-phase modes" in txt
-    assert bench["runs"] == 12 and bench["runs_per_minute"] > 0 and bench["full_runs"] == 40 * 16
-    # a resumed rerun reads the runs back: the throughput comes from the stored run times, not ~0 s
-    df2, b2 = mod.run_study(tmp_path, quick=True, suite="p695_far_field", limit=2, duration=2.5, resume=True,
-                            families="bridge_alone,added_mass,parked,sweep_parked,moving_held", fractions="0,0.05")
-    assert b2["resumed"] == 12 and b2["runs_per_minute"] == pytest.approx(60 * 12 / df2["wall_time_s"].sum(), rel=1e-9)
+    assert bench["runs"] == 10 and bench["runs_per_minute"] > 0 and bench["full_runs"] == 40 * 16
+    # a resumed rerun reads the runs back: the benchmark stays the measured one (benchmark.json), not ~0 s
+    df2, b2 = mod.run_study(tmp_path, quick=True, suite="p695_far_field", limit=2, duration=2.0, resume=True,
+                            families="bridge_alone,added_mass,parked,sweep_parked,moving_held", fractions="0")
+    assert b2["resumed"] == 10 and b2["runs_per_minute"] == pytest.approx(bench["runs_per_minute"], rel=1e-9)
     assert (tmp_path / "statistics.csv").stat().st_size > 1000

@@ -145,6 +145,10 @@ def run_study(out_dir, *, workers=None, resume=False, quick=False, **overrides):
             raise SpecError("study parameter", k, f"unknown; valid: {', '.join(PARAMETERS)}")
         p[k] = type(PARAMETERS[k])(v)
     p["_resume"] = resume
+    p["_command"] = (f"python models/studies/seismic_traffic_v2.py --out {Path(out_dir).as_posix()} "
+                     + " ".join(f"--{k.replace('_', '-')} {v}" for k, v in p.items()
+                                if k in PARAMETERS and v != PARAMETERS[k])
+                     + (f" --workers {workers}" if workers else ""))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     cfg = config(p)
@@ -177,6 +181,12 @@ def run_study(out_dir, *, workers=None, resume=False, quick=False, **overrides):
     df = comparison.with_ratios(pd.DataFrame(rows))
     df.to_csv(out / "table.csv", index=False)
     bench = benchmark(df, wall, workers or 1, len(cases))
+    bj = out / "benchmark.json"
+    if bench["resumed"] == len(df) and bj.is_file():  # a pure report regeneration keeps the measured benchmark
+        bench = dict(json.loads(bj.read_text()), throughput_from="the invocation that ran the runs (benchmark.json)",
+                     resumed=bench["resumed"])
+    elif not bench["resumed"]:
+        bj.write_text(json.dumps(bench, indent=1, default=float))
     from vbi_exudyn.vbi_study import report_v2
 
     report_v2.write(out, df=df, params=p, recs=recs, cases=cases, bench=bench, cfg=cfg)
@@ -188,10 +198,14 @@ def benchmark(df, wall: float, workers: int, n_cases: int) -> dict:
     n = len(df)
     rt = df["wall_time_s"].astype(float)
     per_case = df.groupby("case")["wall_time_s"].mean().to_dict()
+    import os
+
     resumed = int(df["resumed"].fillna(False).astype(bool).sum()) if "resumed" in df else 0
     b = {"runs": n, "workers": workers, "wall_time_s": wall, "runs_per_minute": 60.0 * n / wall if wall > 0 else float("nan"),
          "sum_run_time_s": float(rt.sum()), "mean_run_time_s": float(rt.mean()), "per_case_s": per_case,
-         "resumed": resumed, "throughput_from": "this invocation's wall time"}
+         "resumed": resumed, "throughput_from": "this invocation's wall time",
+         "load_average_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan"),
+         "cpu_count": os.cpu_count()}
     if resumed:  # runs read back: the invocation's wall time says nothing; use the runs' own times
         b["runs_per_minute"] = 60.0 * n * workers / b["sum_run_time_s"] if b["sum_run_time_s"] > 0 else float("nan")
         b["throughput_from"] = f"the stored run times ({resumed} of {n} runs resumed), sum / workers"

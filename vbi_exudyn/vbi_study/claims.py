@@ -59,7 +59,8 @@ def _word(r) -> str:
     return "significant increase" if r["geometric_mean"] > 1 else "significant decrease"
 
 
-def claims_table(stats, *, modal=None, energy_rows=None, cases=("parked", "added_mass", "moving_held")) -> list:
+def claims_table(stats, *, modal=None, energy_rows=None, cases=("parked", "added_mass", "moving_held"),
+                 held_frequencies=None, T1=None) -> list:
     """Rows {claim, published, ours, why} of the claims table.
 
     ``stats``: rows of :func:`~vbi_exudyn.vbi_study.statistics.ratio_statistics` (metrics of
@@ -69,6 +70,12 @@ def claims_table(stats, *, modal=None, energy_rows=None, cases=("parked", "added
     have = {r["case"] for r in stats}
     cases = [c for c in cases if c in have]
     out = []
+    tmd = ""
+    if held_frequencies and T1:
+        tmd = (" Held vehicles' longitudinal modes on their tyre springs: " + ", ".join(
+            f"{k} {f:.2f} Hz" for k, f in sorted(held_frequencies.items())) + f", against the sliding T1 = {T1:.3f} s "
+            f"({1 / T1:.2f} Hz): the held trucks are tuned to the bridge mode (a tuned-mass-damper effect of the "
+            "representative k_longitudinal), which is why parked traffic can lower what the same added mass raises.")
 
     def per_case(metrics):
         parts = []
@@ -84,7 +91,7 @@ def claims_table(stats, *, modal=None, energy_rows=None, cases=("parked", "added
                 "why": "Parked and added-mass traffic change the demand through the mass it adds to the deck "
                        "carried by the fixed pier P1 (period shift, see the modal section); whether motion adds "
                        "anything needs rolling tyres. The held-spring case drags the vehicles with the deck like "
-                       "parked ones, so it measures mass, not motion."})
+                       "parked ones, so it measures mass, not motion." + tmd})
     out.append({"claim": "2", "published": CLAIMS[1][1], "ours": f"{PENDING}. Today: " + per_case(CLAIMS[1][2]),
                 "why": "Acceleration per pier: P1 carries the deck, P2 sits on a sliding bearing and is nearly "
                        "uncoupled, so the old maximum over both piers was set by P2. The movable bearing P2 "
@@ -100,7 +107,7 @@ def claims_table(stats, *, modal=None, energy_rows=None, cases=("parked", "added
     out.append({"claim": "3", "published": CLAIMS[2][1], "ours": f"{PENDING} for moving vehicles. Parked: {evtxt}{zt}",
                 "why": "Parked vehicles with locked wheels dissipate by sliding at μN when the deck acceleration "
                        "exceeds about μg; their suspensions barely work longitudinally. A rolling tyre's lateral "
-                       "slip damping (issue 13) is the physical basis of the claim and is not modelled yet."})
+                       "slip damping (issue 13) is the physical basis of the claim and is not modelled yet." + tmd})
     dem = (modal or {}).get("spectral_demand") or []
     txt4 = "no modal demand data"
     if dem:

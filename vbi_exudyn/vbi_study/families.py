@@ -368,6 +368,19 @@ def prepare_pair(horizontal, vertical, duration: float):
     return (h.trimmed(0.0, (n - 1) * h.dt) if h.npts > n else h), (v.trimmed(0.0, (n - 1) * v.dt) if v.npts > n else v)
 
 
+def held_longitudinal_frequencies(stream) -> dict:
+    """kind -> frequency [Hz] of a held vehicle's rigid longitudinal mode on its tyre springs,
+    sqrt(Σ k_longitudinal / total mass) / 2π (the deck held fixed). With the library's
+    representative 1e6 N/m per truck axle the trucks sit at about 1.9 Hz, next to the viaduct's
+    sliding T1 (1.83 Hz): held vehicles then act as tuned mass dampers, an effect of that one
+    representative stiffness (issue 13)."""
+    out = {}
+    for tv in stream:
+        v = tv.placement.vehicle
+        out.setdefault(tv.kind, math.sqrt(sum(a.k_longitudinal for a in v.axles) / v.total_mass) / (2 * math.pi))
+    return out
+
+
 def describe(cfg: Optional[StudyConfig] = None, seed: int = 1) -> list:
     """One row per family: name, what it is, status (runnable / sensitivity / pending: model),
     traffic mass [t] and its fraction of the deck mass for ``seed`` (sweep: the range)."""
@@ -394,4 +407,5 @@ def describe(cfg: Optional[StudyConfig] = None, seed: int = 1) -> list:
 
 __all__ = ["FAMILIES", "RUNNABLE", "SWEEP_FRACTIONS", "SWEEP_MIX", "CaseFamily", "StudyConfig", "PendingModelError",
            "MovingDefinition", "all_cases", "build", "case_traffic", "deck_mass", "density_matched_traffic",
+           "held_longitudinal_frequencies", "prepare_pair",
            "describe", "design_live_load", "family_of", "sweep_case", "sweep_traffic", "traffic_mass"]

@@ -39,12 +39,24 @@ def _rows(df):
     return df.to_dict("records")
 
 
+#: the linearisation state of the modal explanation
+MODAL_STATE = "movable bearings sliding (mu = 0)"
+
+
 def modal_info(cfg, recs, n_coupled: int = 120) -> dict:
     """Modal comparison of the bridge alone and the parked traffic (seed 1) plus the explanation
-    (partners, governing mode per case, spectral demand at each mode's own damping)."""
+    (partners, governing mode per case, spectral demand at each mode's own damping).
+
+    The modes are those of the **sliding** state (movable bearings with μ = 0, :data:`MODAL_STATE`):
+    during strong shaking the movable bearings slide and the fixed pier P1 carries the deck
+    (T1 = 0.546 s, the period the suites are scaled at); with the bearings stuck (the initial
+    stiffness) T1 would be 0.19 s, a state the records leave in their first strong cycle."""
+    from ..reference_bridge import viaduct
     from . import modal
 
-    scs = {c: F.build(c, record=None, cfg=cfg).replace(duration=0.01, dt=0.002) for c in ("bridge_alone", "added_mass", "parked")}
+    d = viaduct(cfg.layout, elements_per_span=cfg.elements_per_span, mu=0.0)
+    scs = {c: F.build(c, record=None, cfg=cfg).replace(duration=0.01, dt=0.002, deck=d)
+           for c in ("bridge_alone", "added_mass", "parked")}
     mi = modal.modal_comparison(scs["bridge_alone"], scs["parked"], n_bridge=6, n_coupled=n_coupled)
     mi["coupled_bridge_dominated"] = modal.bridge_dominated(mi["coupled"])
     mi.update(modal.explanation(mi, scs, {sr.name: F.prepare_pair(sr.horizontal, None, cfg.duration)[0] for sr in recs}))
@@ -219,7 +231,10 @@ LIMITS = [
     "2D: all lanes on one girder line. No transverse shaking, no lane eccentricity, no lateral tyre damping "
     "(issue 16 item 7, spatial).",
     "Parked vehicles: locked wheels. Each axle is held by its longitudinal tyre spring and slides at μN. This is the "
-    "locked-wheel limit, not a calibrated tyre.",
+    "locked-wheel limit, not a calibrated tyre. With the library's representative k_longitudinal = 1e6 N/m per truck "
+    "axle, a held truck's longitudinal mode is at about 1.9 Hz, next to the sliding T1 of 1.83 Hz. Parked (and "
+    "`moving_held`) trucks therefore act as tuned mass dampers plus friction sliders, and their ratios depend on that "
+    "one unvalidated stiffness (`families.held_longitudinal_frequencies`).",
     "Verticals: only FEMA far-field #9 and #20 have a recorded vertical, and only when the shared records directory "
     "is present. Every other motion is horizontal only; no V/H model is substituted.",
     "Bridge: the designed `jra_fixed_movable` viaduct (issue 14). Girder unseating is not modelled: a run that "
@@ -242,7 +257,8 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
         pd.DataFrame(S_frame).to_csv(out / "statistics.csv", index=False)
     except ImportError:  # pragma: no cover
         pass
-    key = json.dumps({"config": repr(cfg), "records": [sr.name for sr in recs], "suite": params["suite"]})
+    key = json.dumps({"config": repr(cfg), "records": [sr.name for sr in recs], "suite": params["suite"],
+                      "state": MODAL_STATE})
     mi = modal
     if mi is None and params.get("_resume") and (out / "modal.json").is_file():  # same model and records: reuse
         old = json.loads((out / "modal.json").read_text())
@@ -274,7 +290,8 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
     figs += sw_figs + ida_figs
     figs += history_figures(df, out, recs)
     figs += modal_figures({sr.name: F.prepare_pair(sr.horizontal, None, cfg.duration)[0] for sr in recs[:8]}, mi, out)
-    cl = CL.claims_table(stats, modal=mi, energy_rows=er)
+    fl = F.held_longitudinal_frequencies(F.sweep_traffic(0.3, cfg) + F.case_traffic("parked", cfg))
+    cl = CL.claims_table(stats, modal=mi, energy_rows=er, held_frequencies=fl, T1=I.viaduct_T1(cfg.layout))
     comp_mean = []
     for c in dict.fromkeys(sub["case"]):
         s = sub[sub["case"] == c]
@@ -282,11 +299,9 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
     ccols = ["case"] + [k for k in COMPONENT_COLS if k in sub]
     txt = ["# Seismic traffic study v2: traffic against the bridge alone (issue 16)", "",
            label, "",
-           f"Regenerate with `python models/studies/seismic_traffic_v2.py --out {out.as_posix()} "
-           + ("--quick " if params["suite"] == "quick" else f"--suite {params['suite']} ")
-           + (f"--limit {params['limit']} " if int(params["limit"]) else "")
-           + f"--seeds {params['seeds']} --levels {params['levels']} --workers {bench['workers']}` "
-           "(add `--records DIR` for the recorded verticals). Units: m, N, J, m/s²; drift is dimensionless.", "",
+           f"Regenerate with `{params.get('_command', 'python models/studies/seismic_traffic_v2.py --out ' + out.as_posix())}` "
+           "(add `--records DIR` for the recorded verticals; `--resume` reuses the runs in `runs/`). Units: m, N, J, "
+           "m/s²; drift is dimensionless.", "",
            "## Settings and benchmark", "", md_table([settings], list(settings)), "",
            f"Benchmark: {bench['runs']} runs in {bench['wall_time_s']:.1f} s with {bench['workers']} local worker(s), "
            f"{bench['runs_per_minute']:.2f} runs/min (from {bench.get('throughput_from', 'the wall time')}). Mean run time {bench['mean_run_time_s']:.1f} s. At that mean, the full "
@@ -294,7 +309,10 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
            f"would take about **{bench['full_estimate_h']:.1f} h** on {bench['workers']} worker(s). That is a linear "
            "extrapolation from this run's windows and cases (a run's cost scales with duration / dt and with the "
            "number of vehicles). Mean run time per case [s]: "
-           + ", ".join(f"{k} {v:.1f}" for k, v in bench["per_case_s"].items()) + ".", "",
+           + ", ".join(f"{k} {v:.1f}" for k, v in bench["per_case_s"].items()) + "."
+           + (f" Machine load average (1 min) at the end of the runs: {bench['load_average_1min']:.1f} on "
+              f"{bench.get('cpu_count', '?')} cores (a shared machine: a quiet one runs faster)."
+              if math.isfinite(bench.get("load_average_1min", float("nan"))) else ""), "",
            "## Case families", "",
            md_table(F.describe(cfg), ["family", "description", "status", "traffic_t", "percent_of_deck_mass"],
                     ["family", "what", "status", "traffic [t] (seed 1)", "% of deck mass"]), "",
@@ -338,6 +356,9 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
            "## Traffic-mass sweep", "",
            (md_table(sw_rows, list(dict.fromkeys(k for r in sw_rows for k in r))) if sw_rows else "(not run)"), "",
            "## IDA and fragility", "", *ida_txt,
+           f"The modes below are linearised with the {MODAL_STATE}: during strong shaking the movable bearings "
+           "slide and the fixed pier P1 carries the deck (T1 = 0.546 s, where the suites are scaled). With the "
+           "bearings stuck (the initial stiffness) T1 would be 0.19 s.", "",
            *modal_section(mi),
            "## Figures", ""]
     txt += [f"![{Path(f).stem}]({Path(f).name})" for f in figs]

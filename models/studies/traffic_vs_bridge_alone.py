@@ -1,5 +1,10 @@
 """Study: do the vehicles on an urban viaduct make its seismic response worse or better, and why?
 
+This is the first study (legacy viaduct, one seed, recorded records). Its "moving" case is the
+spring-held braked-car model, not moving traffic (issue 13). The study version 2 (issue 16:
+designed viaduct, scaled suites, seeds, statistics, energy, mass sweep, IDA, claims table) is
+``models/studies/seismic_traffic_v2.py``, where that case is only the sensitivity ``moving_held``.
+
 Cases (``vbi_exudyn.vbi_study.cases``) under the same record: bridge alone, congested traffic
 as added mass, the same traffic parked as dynamic systems, moving free-flow traffic (and
 optionally crawling traffic), on the reference viaduct (``models/reference_viaduct.py``),

@@ -6,7 +6,9 @@ Cases (all on the same viaduct and record):
 * ``added_mass``: the congested standstill traffic as point masses at the axle positions
   (static axle loads / g, unsprung masses included), snapped to deck nodes;
 * ``parked``: the same vehicles as dynamic multibody systems at rest;
-* ``moving``: random free-flow streams (60-80 km/h) entering and leaving during the record;
+* ``moving``: random free-flow streams (60-80 km/h) entering and leaving during the record,
+  their axles tied longitudinally by the braked-tyre spring (the physics of a braked car, issue 13):
+  the study v2 (:mod:`.families`) runs it only as the named sensitivity case ``moving_held``;
 * ``crawling`` (extra): congested traffic crawling at 5-10 km/h.
 """
 from __future__ import annotations

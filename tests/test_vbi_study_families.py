@@ -167,3 +167,31 @@ def test_held_longitudinal_frequencies_by_hand():
     assert f["dump_truck"] == pytest.approx(math.sqrt(3 * 1.0e6 / 20000.0) / (2 * math.pi), rel=1e-12)
     assert f["passenger_car"] == pytest.approx(math.sqrt(2 * 5.0e5 / 1611.0) / (2 * math.pi), rel=1e-12)
     assert abs(f["dump_truck"] * 0.546 - 1.0) < 0.08  # within 8 % of the bridge's sliding frequency
+
+
+def test_ida_capacities_and_fragility_by_hand():
+    """IDA rows by hand: capacity = first level reaching the state, censored at the top level
+    otherwise; without censoring the fitted fragility is Baker's (2015) eqs. 4-5 (mean and std of
+    ln IM), computed here with numpy."""
+    from vbi_exudyn.vbi_study import intensity as I
+
+    states = {"r1": ["elastic", "yielded", "yielded", "beyond_allowable"],
+              "r2": ["elastic", "elastic", "yielded", "yielded"],
+              "r3": ["yielded", "yielded", "beyond_allowable", "beyond_ultimate"],
+              "r4": ["elastic", "elastic", "elastic", "yielded"]}
+    sa = {"r1": 0.8, "r2": 1.1, "r3": 0.6, "r4": 1.4}
+    levels = (0.25, 0.5, 1.0, 2.0)
+    rows = [{"family": "parked", "record": r, "sa_t1_g": sa[r] * lv, "damage_state_P1": ds}
+            for r, dss in states.items() for lv, ds in zip(levels, dss)]
+    cap, cen = I.ida_capacities(rows, "parked", "P1", "yielded")
+    assert cap.tolist() == pytest.approx([0.8 * 0.5, 1.1 * 1.0, 0.6 * 0.25, 1.4 * 2.0]) and not cen.any()
+    cap, cen = I.ida_capacities(rows, "parked", "P1", "beyond_allowable")
+    assert cen.tolist() == [False, True, False, True]
+    assert cap.tolist() == pytest.approx([0.8 * 2.0, 1.1 * 2.0, 0.6 * 1.0, 1.4 * 2.0])
+    fr = {(r["state"]): r for r in I.fragilities(rows, ["parked"], ["P1"])}
+    ln = np.log([0.4, 1.1, 0.15, 2.8])
+    assert fr["yielded"]["median_g"] == pytest.approx(math.exp(ln.mean()), rel=1e-6)
+    assert fr["yielded"]["beta"] == pytest.approx(ln.std(ddof=0), rel=1e-4)
+    assert fr["beyond_allowable"]["n_censored"] == 2 and fr["beyond_ultimate"]["n_censored"] == 3
+    with pytest.raises(vx.SpecError, match="damage_state"):
+        I.damage_rank("collapsed")

@@ -33,7 +33,10 @@ level factor (default 0.25 … 2.0); the intensity measure is Sa(T1, 5 %) of the
 [g]; the damage state of each pier is ``meta["piers"][p]["damage_state"]`` (elastic / yielded /
 beyond allowable / beyond ultimate, JRA 2017 Part V allowable ductility); the fragility of each
 state per case is the censored lognormal MLE of :func:`vbi_exudyn.study.fragility.fit_censored`
-(Baker 2015) on the IDA capacities.
+(Baker 2015) on the IDA capacities. Limit: a record's capacity is the first *analysed* level at
+which the state is reached, an upper bound of the true crossing at the resolution of the level
+grid (refine ``--levels`` near the medians); records that never reach a state are right-censored
+at their largest level.
 """
 from __future__ import annotations
 

@@ -15,12 +15,13 @@ Writes ``DIR/report.md`` (+ PNG figures), ``DIR/table.csv`` (one row per run), `
 extrapolation to 40 records × 6 cases × 3 seeds.
 
 Traffic seeds: every traffic case runs ``--seeds`` seeds per record (default 3); the bridge alone
-and the 0 % sweep level have no traffic and run once. Why 3: the seed only rearranges the
-vehicle mix and gaps of a queue of the same density; the within-record log dispersion over the
-seeds (β_seed, reported) is small against the record-to-record one (β), and the variance of a
-record's mean log ratio is β_seed² / n_seeds, so 3 seeds cut the seed noise to 58 % of one
-seed's at 3× the cost; more seeds would refine a term that is already the small one (the
-report prints both β so the choice can be checked on every run).
+and the 0 % sweep level have no traffic and run once. Why 3: the seed rearranges the mix and gaps
+of the queue (73-103 t of parked traffic over the seeds), and a record's mean log ratio carries
+the seed noise beta_seed^2 / n_seeds on top of the record-to-record beta^2. Measured on a
+4-record x 3-seed pilot (docs/studies/traffic_v2_seeds_pilot, 6 s windows): beta_seed / beta =
+0.24 (P1 drift), 0.13 (P2 bearing), 0.53 (P1 acceleration), 1.4 (hinge energy, parked). With 3
+seeds the seed term is <= 9 % of beta^2 for the displacement and acceleration metrics (28 % with
+one seed); for the parked hinge energy it stays about 40 %, so that ratio would need more seeds.
 """
 from __future__ import annotations
 

@@ -250,13 +250,15 @@ LIMITS = [
 def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
     out = Path(out)
     stats = statistics_rows(df)
-    S_frame = stats
-    try:
-        import pandas as pd
+    # statistics.csv: every ratio to the bridge alone (all aggregated and per-component metrics and
+    # the energy terms); the report shows KEY_METRICS
+    from .comparison import ratio_metrics
 
-        pd.DataFrame(S_frame).to_csv(out / "statistics.csv", index=False)
-    except ImportError:  # pragma: no cover
-        pass
+    every = list(dict.fromkeys(ratio_metrics(df.columns) + [m for m in KEY_METRICS if m in df.columns]
+                               + [c for c in df.columns if c.startswith("energy_") and not c.endswith(("_share", "closure"))]))
+    import pandas as pd
+
+    pd.DataFrame(statistics_rows(df, every)).to_csv(out / "statistics.csv", index=False)
     key = json.dumps({"config": repr(cfg), "records": [sr.name for sr in recs], "suite": params["suite"],
                       "state": MODAL_STATE})
     mi = modal
@@ -325,10 +327,13 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
            "The sweep therefore runs up to 30 %, about the JRA B live load. Congested parked traffic of the "
            "study's mix is about 10 %.", "",
            "Traffic seeds: "
-           + f"{params['seeds']} per record for every traffic case; the cases without traffic run once. Why: the seed only "
-           "rearranges the mix and gaps of a queue of the same density. A record's mean log ratio carries the seed noise "
-           "β_seed² / n_seeds, and β_seed is small against the record-to-record β (both are printed in the statistics "
-           "below). With 3 seeds the seed noise is 58 % of one seed's.", "",
+           + f"{params['seeds']} per record for every traffic case; the cases without traffic run once. Why 3: the seed "
+           "rearranges the mix and gaps of the queue, and a record's mean log ratio carries the seed noise "
+           "β_seed² / n_seeds on top of the record-to-record β². In the 4-record × 3-seed pilot "
+           "(`docs/studies/traffic_v2_seeds_pilot`) β_seed / β was 0.24 (P1 drift), 0.13 (P2 bearing), 0.53 (P1 "
+           "acceleration) and 1.4 (parked hinge energy). With 3 seeds the seed term is ≤ 9 % of β² for the displacement "
+           "and acceleration metrics (28 % with one seed). For the parked hinge energy it stays about 40 %, so that "
+           "ratio needs more seeds. This run's β and β_seed are in the statistics below.", "",
            "## Records", "",
            md_table([{"record": sr.name, "factor": sr.factor, "Sa(T1) [g]": sr.sa_t1_g, "PGA [g]": sr.horizontal.pga / I.G,
                       "vertical": sr.vertical_source} for sr in recs], ["record", "factor", "Sa(T1) [g]", "PGA [g]", "vertical"]),

@@ -195,3 +195,24 @@ def test_ida_capacities_and_fragility_by_hand():
     assert fr["beyond_allowable"]["n_censored"] == 2 and fr["beyond_ultimate"]["n_censored"] == 3
     with pytest.raises(vx.SpecError, match="damage_state"):
         I.damage_rank("collapsed")
+
+
+def test_recorded_vertical_of_p695_far_field_9(shared_records, monkeypatch):
+    """Extra check on ../shared/records: FEMA far-field #9 (Kocaeli, Duzce) gets the station's recorded
+    vertical, horizontal and vertical from the same files and scaled by the record's one factor."""
+    from vbi_exudyn.records.locate import ENV_VAR
+    from vbi_exudyn.records.vertical import three_component_set
+    from vbi_exudyn.vbi_study import intensity as I
+
+    monkeypatch.setenv(ENV_VAR, str(shared_records))
+    recs = {r.name: r for r in I.suite("p695_far_field", limit=18)}
+    a, b = recs["ff09a"], recs["ff09b"]
+    assert a.vertical is not None and a.vertical_source.startswith("recorded (kocaeli1999_Duzce")
+    assert b.vertical is None and recs["ff01a"].vertical is None
+    tc = three_component_set("kocaeli1999_Duzce", shared_records)
+    assert np.array_equal(a.vertical.acc, tc.v.scaled(a.factor).acc)
+    h = min((tc.h1, tc.h2), key=lambda c: abs(math.log(c.pga * a.factor / a.horizontal.pga)))
+    assert np.array_equal(a.horizontal.acc, h.scaled(a.factor).acc)
+    sc = F.build("bridge_alone", record=a.horizontal, vertical=a.vertical, cfg=cfg(duration=2.0))
+    g = sc.excitation.groups["default"]
+    assert g.vertical is not None and g.vertical.npts == g.longitudinal.npts

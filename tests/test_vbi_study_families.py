@@ -181,7 +181,7 @@ def test_ida_capacities_and_fragility_by_hand():
               "r4": ["elastic", "elastic", "elastic", "yielded"]}
     sa = {"r1": 0.8, "r2": 1.1, "r3": 0.6, "r4": 1.4}
     levels = (0.25, 0.5, 1.0, 2.0)
-    rows = [{"family": "parked", "record": r, "sa_t1_g": sa[r] * lv, "damage_state_P1": ds}
+    rows = [{"family": "parked", "record": f"{r}@x{lv:g}", "motion": r, "sa_t1_g": sa[r] * lv, "damage_state_P1": ds}
             for r, dss in states.items() for lv, ds in zip(levels, dss)]
     cap, cen = I.ida_capacities(rows, "parked", "P1", "yielded")
     assert cap.tolist() == pytest.approx([0.8 * 0.5, 1.1 * 1.0, 0.6 * 0.25, 1.4 * 2.0]) and not cen.any()

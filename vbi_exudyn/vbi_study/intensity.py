@@ -173,7 +173,8 @@ def damage_rank(state: str) -> int:
 
 
 def ida_capacities(rows, case: str, pier: str, state: str, *, im: str = "sa_t1_g"):
-    """(capacity IM per record, censored flags) of ``state`` for ``pier`` in ``case``: per record,
+    """(capacity IM per record, censored flags) of ``state`` for ``pier`` in ``case``: per record
+    (the ``motion`` column, else ``record``),
     the lowest IM of the IDA at which the pier's damage rank reaches the state; records that never
     reach it are censored at their largest IM (the input of
     :func:`vbi_exudyn.study.fragility.fit_censored`)."""
@@ -185,7 +186,8 @@ def ida_capacities(rows, case: str, pier: str, state: str, *, im: str = "sa_t1_g
         ds = r.get(f"damage_state_{pier}")
         if ds is None or (isinstance(ds, float) and math.isnan(ds)):
             continue
-        by_rec.setdefault(r["record"], []).append((float(r[im]), damage_rank(ds)))
+        # one IDA curve per motion (the study's "record" column also names the level: "ff01a@x0.5")
+        by_rec.setdefault(r.get("motion", r["record"]), []).append((float(r[im]), damage_rank(ds)))
     cap, cen = [], []
     for rec, pts in by_rec.items():
         pts.sort()

@@ -148,7 +148,7 @@ def ida_section(df, out) -> tuple:
             md_table(fr, ["case", "pier", "state", "median_g", "beta", "n", "n_censored", "note"]), ""]
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4))
-    x = np.linspace(0.05, 4 * max(float(df["sa_t1_g"].max()), 0.1), 200)
+    x = np.linspace(0.01, 1.3 * max(float(df["sa_t1_g"].max()), 0.1), 200)
     for r in fr:
         if r["pier"] == "P1" and math.isfinite(r["median_g"]) and math.isfinite(r["beta"]) and r["beta"] > 0:
             from scipy import stats as ss

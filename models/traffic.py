@@ -1,6 +1,6 @@
 """Traffic data for the seismic vehicle-bridge study: lanes, vehicle mix, gaps and speeds (SI units).
 
-The stream *generation* lives in :mod:`vbi_exudyn.vbi_study.traffic`; this file holds the data.
+The stream *generation* lives in :mod:`vbi_exudyn.seismic_traffic.traffic`; this file holds the data.
 
 Sources
 -------
@@ -37,7 +37,7 @@ QUICK = {"duration": 0.2}
 def build(*, state, seed, duration, dt):
     """A traffic ``state`` ('standstill', 'crawling', 'free_flow') on the reference viaduct, no earthquake."""
     from vbi_exudyn.errors import SpecError, check_count
-    from vbi_exudyn.vbi_study import cases
+    from vbi_exudyn.seismic_traffic import cases
 
     if state not in ("standstill", "crawling", "free_flow"):
         raise SpecError("state", state, "must be 'standstill', 'crawling' or 'free_flow'")

@@ -101,7 +101,7 @@ QUICK = {"duration": 0.1}
 
 def build(*, kind, position, duration, dt):
     """One library vehicle parked on the reference viaduct (no earthquake)."""
-    from vbi_exudyn.vbi_study import load_model
+    from vbi_exudyn.seismic_traffic import load_model
 
     rv = load_model("reference_viaduct")
     return vx.Scenario(deck=rv.viaduct(), vehicles=(vx.VehiclePlacement(vehicle=make_vehicle(kind, kind), position=position),),

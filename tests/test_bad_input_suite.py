@@ -413,7 +413,7 @@ cases("warn", None, kind="warn")([
 ])
 
 # ===================================================================================== traffic
-from vbi_exudyn.vbi_study import traffic as tr  # noqa: E402
+from vbi_exudyn.seismic_traffic import traffic as tr  # noqa: E402
 
 L1 = tr.Lane("L1", 1)
 
@@ -483,7 +483,7 @@ cases("traffic", None)([
 
 
 def _load_model(name):
-    from vbi_exudyn.vbi_study import load_model
+    from vbi_exudyn.seismic_traffic import load_model
 
     return load_model(name)
 

@@ -23,7 +23,7 @@ import pytest
 import vbi_exudyn as vx
 from vbi_exudyn.hysteresis import Bilinear, Elastic, response
 from vbi_exudyn.records import default_record
-from vbi_exudyn.vbi_study import cases as C
+from vbi_exudyn.seismic_traffic import cases as C
 
 TERMS = ("kinetic", "gravity", "strain_deck", "strain_piers", "hinges", "bearings", "friction", "tyres",
          "suspensions", "damping")
@@ -94,7 +94,7 @@ def test_hinge_work_equals_numpy_reference(viaduct_alone):
     """energy/hinges = trapezoidal integral of M dtheta of the numpy Bilinear reference driven by
     the recorded hinge rotation (measured agreement 7e-16 relative)."""
     r = viaduct_alone[2e-3]
-    from vbi_exudyn.vbi_study import load_model
+    from vbi_exudyn.seismic_traffic import load_model
 
     rv = load_model("reference_viaduct")
     law = rv.pier("P1").hinge
@@ -233,7 +233,7 @@ def test_moving_force_work_closes_the_balance():
     (measured 2.5e-7 of the peak input)."""
     import importlib.util
 
-    from vbi_exudyn.vbi_study import (
+    from vbi_exudyn.seismic_traffic import (
         MODELS_DIR,
         load_model,  # noqa: F401  (models/ on the path)
     )
@@ -263,7 +263,7 @@ def test_elastomeric_viaduct_with_stopper_under_wave_passage():
     peak input (measured); energy/bearings against an independent numpy sum of
     1/2 k u^2 + stopper energy + trapezoidal integral of c u_t^2 (u_t by np.gradient of the
     recorded relative displacements) within 1e-3 (measured 1.9e-4, the finite differences)."""
-    from vbi_exudyn.vbi_study import load_model
+    from vbi_exudyn.seismic_traffic import load_model
 
     d = load_model("reference_viaduct").viaduct("elastomeric", elements_per_span=4)
     sup = list(d.supports)
@@ -358,7 +358,7 @@ def test_numerical_dissipation_of_generalized_alpha_is_measured():
     / peak input: rho_inf = 1 (trapezoidal, energy-conserving): 1.2e-7 (the quadrature);
     0.9: 1.2e-6 (4.5e-6 at 4 ms, 2.9e-7 at 1 ms: O(dt^2)); 0.6: 2.5e-5. With the reference
     damping (2-3 %) the structural dissipation is ~10 % of the input, i.e. 1e5 times larger."""
-    from vbi_exudyn.vbi_study import load_model
+    from vbi_exudyn.seismic_traffic import load_model
 
     d = load_model("reference_viaduct").viaduct(elements_per_span=4)
     def elastic(p):

@@ -278,7 +278,7 @@ def test_damage_state_of_a_designed_pier_under_the_builtin_record(designed, scal
     assert h["rotation_ductility"] == pytest.approx(np.max(np.abs(th)) / spec.hinge.theta_y, rel=1e-12)
     # the study metrics pick them up
     from vbi_exudyn.study.metrics import bridge_metrics
-    from vbi_exudyn.vbi_study.comparison import metrics
+    from vbi_exudyn.seismic_traffic.comparison import metrics
     m = bridge_metrics(r)
     assert m["max_displacement_ductility"] == p["displacement_ductility"] and m["max_drift"] == p["drift_max"]
     assert m["damage_level"] == {"yielded": 1.0, "beyond_ultimate": 3.0}[state]

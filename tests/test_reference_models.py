@@ -7,7 +7,7 @@ import pytest
 
 import vbi_exudyn as vx
 
-from vbi_exudyn.vbi_study import load_model
+from vbi_exudyn.seismic_traffic import load_model
 
 rv = load_model("reference_viaduct")
 lib = load_model("vehicle_library")

@@ -21,7 +21,7 @@ import pytest
 import vbi_exudyn as vx
 from vbi_exudyn.records import default_record, fema_p695_set
 from vbi_exudyn.records.scaling import jra_scaled_set
-from vbi_exudyn.vbi_study import load_model
+from vbi_exudyn.seismic_traffic import load_model
 
 pytest.importorskip("openseespy.opensees")
 from reference.opensees_bridge import three_span_bridge  # noqa: E402

@@ -205,5 +205,5 @@ def test_run_study_hook_is_called(tmp_path):
                  "    return None\n")
     assert run_study_script(p, tmp_path / "o", executor="dask", workers=3, resume=True, quick=True) is None
     import sys as _s
-    mod = [m for n, m in _s.modules.items() if n.startswith("vbi_study_hook_")][0]
+    mod = [m for n, m in _s.modules.items() if n.startswith("seismic_traffic_hook_")][0]
     assert mod.CALLS == [(str(tmp_path / "o"), "dask", 3, None, True, True)]

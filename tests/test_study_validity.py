@@ -17,7 +17,7 @@ import vbi_exudyn as vx
 from vbi_exudyn.records import default_record
 from vbi_exudyn.study import load_study, run_grid
 from vbi_exudyn.study.metrics import VALIDITY_COLUMNS, validity_columns
-from vbi_exudyn.vbi_study import comparison, report
+from vbi_exudyn.seismic_traffic import comparison, report
 
 STUDY = textwrap.dedent('''
     import vbi_exudyn as vx

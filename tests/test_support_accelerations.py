@@ -12,7 +12,7 @@ import pytest
 import vbi_exudyn as vx
 from vbi_exudyn.engine.ground_motion import alpha_parameters, consistent_history
 from vbi_exudyn.records import GroundMotion, default_record, fema_p695_set, read_record
-from vbi_exudyn.vbi_study import load_model
+from vbi_exudyn.seismic_traffic import load_model
 
 DT = 1e-3
 TOL = 0.01  # of PGA, the goal; measured errors are given per test

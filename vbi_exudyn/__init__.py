@@ -40,7 +40,7 @@ _LAZY = {
 _MODULES = {
     **{m: f".{m}" for m in ("cli", "comfort", "defaults", "engine", "errors", "hysteresis", "model_script", "plots",
                             "records", "reference_bridge", "results", "roughness", "schema", "sections", "specs", "study", "validity",
-                            "vbi_study", "vehicle_safety")},
+                            "seismic_traffic", "vehicle_safety")},
     **{m: f".specs.{m}" for m in ("deck", "excitation", "pier", "scenario", "travel", "vehicles")},
 }
 

@@ -117,7 +117,7 @@ The old names ``'fixed_movable'`` and ``'elastomeric'`` keep meaning the legacy 
 :func:`viaduct`'s and the model script's default layout stays ``'fixed_movable'`` (legacy;
 :func:`vbi_exudyn.defaults.default_viaduct` builds the same legacy bridge): the
 tests and studies that use them (``tests/test_solver_robustness.py`` pins the quick run,
-``tests/test_validity.py`` the legacy seat, ``vbi_exudyn/vbi_study``,
+``tests/test_validity.py`` the legacy seat, ``vbi_exudyn/seismic_traffic``,
 ``models/studies/traffic_vs_bridge_alone.py``, ``models/reference_viaduct_3d.py``) stay
 bit-identical.  Pass ``layout='jra_fixed_movable'`` (or ``'jra_lrb'``, ``'jra_hdr'``) for the
 designed bridge.

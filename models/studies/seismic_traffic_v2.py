@@ -36,11 +36,11 @@ import numpy as np
 
 import vbi_exudyn as vx
 from vbi_exudyn.errors import SpecError
-from vbi_exudyn.vbi_study import use_models_dir
+from vbi_exudyn.seismic_traffic import use_models_dir
 
 use_models_dir(Path(__file__).resolve().parents[1])
 
-from vbi_exudyn.vbi_study import comparison, energy, families as F, intensity as I  # noqa: E402
+from vbi_exudyn.seismic_traffic import comparison, energy, families as F, intensity as I  # noqa: E402
 
 PARAMETERS = {"suite": "p695_far_field", "limit": 0, "families": "bridge_alone,added_mass,parked,sweep_parked,"
               "sweep_added_mass,moving_held", "fractions": "0,0.05,0.1,0.2,0.3", "seeds": 3, "levels": "1",
@@ -188,7 +188,7 @@ def run_study(out_dir, *, workers=None, resume=False, quick=False, **overrides):
                      resumed=bench["resumed"])
     elif not bench["resumed"]:
         bj.write_text(json.dumps(bench, indent=1, default=float))
-    from vbi_exudyn.vbi_study import report_v2
+    from vbi_exudyn.seismic_traffic import report_v2
 
     report_v2.write(out, df=df, params=p, recs=recs, cases=cases, bench=bench, cfg=cfg)
     return df, bench

@@ -5,7 +5,7 @@ spring-held braked-car model, not moving traffic (issue 13). The study version 2
 designed viaduct, scaled suites, seeds, statistics, energy, mass sweep, IDA, claims table) is
 ``models/studies/seismic_traffic_v2.py``, where that case is only the sensitivity ``moving_held``.
 
-Cases (``vbi_exudyn.vbi_study.cases``) under the same record: bridge alone, congested traffic
+Cases (``vbi_exudyn.seismic_traffic.cases``) under the same record: bridge alone, congested traffic
 as added mass, the same traffic parked as dynamic systems, moving free-flow traffic (and
 optionally crawling traffic), on the reference viaduct (``models/reference_viaduct.py``),
 vehicles from ``models/vehicle_library.py``, traffic data from ``models/traffic.py``.
@@ -35,13 +35,13 @@ import numpy as np
 
 import vbi_exudyn as vx
 from vbi_exudyn.errors import SpecError
-from vbi_exudyn.vbi_study import use_models_dir
+from vbi_exudyn.seismic_traffic import use_models_dir
 
 # the reference models beside this script (models/), wherever the package is installed
 use_models_dir(Path(__file__).resolve().parents[1])
 
-from vbi_exudyn.vbi_study import cases as C  # noqa: E402
-from vbi_exudyn.vbi_study import comparison, modal, report  # noqa: E402
+from vbi_exudyn.seismic_traffic import cases as C  # noqa: E402
+from vbi_exudyn.seismic_traffic import comparison, modal, report  # noqa: E402
 
 PARAMETERS = {"case": "moving", "suites": "shared", "limit": 0, "cases": ",".join(C.CASES), "duration": 20.0,
               "dt": 2.0e-3, "elements_per_span": 10, "layout": "fixed_movable", "traffic_seed": 1, "lanes": 2,

@@ -60,7 +60,7 @@ def excitation(incidence_deg: float, pga_scale: float, record: str = "jra") -> v
         from vbi_exudyn.records import read_record
         from vbi_exudyn.records.intensity import _husid
         from vbi_exudyn.records.locate import records_dir
-        from vbi_exudyn.vbi_study.cases import SHARED_RECORDS
+        from vbi_exudyn.seismic_traffic.cases import SHARED_RECORDS
 
         f, kw = SHARED_RECORDS["kobe_jma_ns"]
         path = records_dir(required=True) / f

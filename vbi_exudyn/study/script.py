@@ -78,7 +78,7 @@ def load_study_module(path):
     import os
 
     p = _find(path)
-    name = f"vbi_study_{p.stem}_{hashlib.sha1(str(p).encode()).hexdigest()[:8]}"
+    name = f"seismic_traffic_{p.stem}_{hashlib.sha1(str(p).encode()).hexdigest()[:8]}"
     try:
         return _script_module(str(p), name)
     except (SpecError, KeyboardInterrupt):

@@ -222,7 +222,7 @@ def ratio_statistics(table, metrics: Optional[Iterable[str]] = None, cases: Opti
         Study table, one row per run (``case``, ``record``, metrics, optionally ``traffic_seed``
         and ``valid``); see :func:`paired_log_ratios`.
     metrics : iterable of str, optional
-        Default: :func:`vbi_exudyn.vbi_study.comparison.ratio_metrics` of the table.
+        Default: :func:`vbi_exudyn.seismic_traffic.comparison.ratio_metrics` of the table.
     cases : iterable of str, optional
         Default: every case of the table except ``reference``, in first-seen order.
     confidence, method, n_resamples, bootstrap_seed : see :func:`bootstrap_ci`.

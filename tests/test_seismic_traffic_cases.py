@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import vbi_exudyn as vx
-from vbi_exudyn.vbi_study import cases as C
-from vbi_exudyn.vbi_study import comparison
+from vbi_exudyn.seismic_traffic import cases as C
+from vbi_exudyn.seismic_traffic import comparison
 
 CFG = C.CaseConfig(elements_per_span=4, duration=3.0, dt=1e-3, max_per_lane=2)
 
@@ -70,9 +70,9 @@ def test_energy_balance_bridge_on_elastomeric_bearings(rec):
 
 
 def test_quick_study_writes_report(tmp_path):
-    from vbi_exudyn.vbi_study import load_model
+    from vbi_exudyn.seismic_traffic import load_model
     import importlib.util
-    from vbi_exudyn.vbi_study import MODELS_DIR
+    from vbi_exudyn.seismic_traffic import MODELS_DIR
 
     spec = importlib.util.spec_from_file_location("tvba", MODELS_DIR / "studies" / "traffic_vs_bridge_alone.py")
     mod = importlib.util.module_from_spec(spec)

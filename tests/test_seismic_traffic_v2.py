@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from vbi_exudyn.vbi_study import statistics as S
+from vbi_exudyn.seismic_traffic import statistics as S
 
 #: fixed log ratios (12 records): the statistics code against scipy and a hand enumeration
 Y = np.array([0.031, -0.012, 0.054, 0.020, -0.007, 0.043, 0.015, 0.061, -0.020, 0.027, 0.009, 0.038])
@@ -51,7 +51,7 @@ def test_two_record_quick_study(tmp_path):
     """2 records x 6 cases (bridge alone, added mass, parked, sweep 0 % and 5 %, moving_held), 2.5 s
     windows: ~60-120 s on a loaded 2-core machine."""
     pytest.importorskip("pandas")
-    from vbi_exudyn.vbi_study import MODELS_DIR
+    from vbi_exudyn.seismic_traffic import MODELS_DIR
 
     spec = importlib.util.spec_from_file_location("stv2", MODELS_DIR / "studies" / "seismic_traffic_v2.py")
     mod = importlib.util.module_from_spec(spec)

@@ -1,4 +1,4 @@
-"""Case families of the traffic study v2 (vbi_exudyn.vbi_study.families): the 0 % sweep level is
+"""Case families of the traffic study v2 (vbi_exudyn.seismic_traffic.families): the 0 % sweep level is
 the bridge alone bit for bit, the sweep reaches its mass targets, the design live load against a
 hand calculation, the pending moving cases raise naming the rolling tyre model, the density-
 matched definitions reuse the parked vehicles, the energy partition against the engine's own
@@ -12,9 +12,9 @@ import pytest
 
 import vbi_exudyn as vx
 from vbi_exudyn.records import default_record
-from vbi_exudyn.vbi_study import cases as C
-from vbi_exudyn.vbi_study import energy as E
-from vbi_exudyn.vbi_study import families as F
+from vbi_exudyn.seismic_traffic import cases as C
+from vbi_exudyn.seismic_traffic import energy as E
+from vbi_exudyn.seismic_traffic import families as F
 
 G = 9.80665
 
@@ -173,7 +173,7 @@ def test_ida_capacities_and_fragility_by_hand():
     """IDA rows by hand: capacity = first level reaching the state, censored at the top level
     otherwise; without censoring the fitted fragility is Baker's (2015) eqs. 4-5 (mean and std of
     ln IM), computed here with numpy."""
-    from vbi_exudyn.vbi_study import intensity as I
+    from vbi_exudyn.seismic_traffic import intensity as I
 
     states = {"r1": ["elastic", "yielded", "yielded", "beyond_allowable"],
               "r2": ["elastic", "elastic", "yielded", "yielded"],
@@ -202,7 +202,7 @@ def test_recorded_vertical_of_p695_far_field_9(shared_records, monkeypatch):
     vertical, horizontal and vertical from the same files and scaled by the record's one factor."""
     from vbi_exudyn.records.locate import ENV_VAR
     from vbi_exudyn.records.vertical import three_component_set
-    from vbi_exudyn.vbi_study import intensity as I
+    from vbi_exudyn.seismic_traffic import intensity as I
 
     monkeypatch.setenv(ENV_VAR, str(shared_records))
     recs = {r.name: r for r in I.suite("p695_far_field", limit=18)}

@@ -351,11 +351,11 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
            "## Statistics of the ratios to the bridge alone", "",
            "The geometric mean (GM) of each ratio over the records (the seeds of one record are averaged in log first), "
            "its BCa bootstrap 95 % CI, the record-to-record log standard deviation β, the within-record β over the seeds, "
-           "and the two-sided paired Wilcoxon signed-rank p (`vbi_exudyn.vbi_study.statistics`).", "",
+           "and the two-sided paired Wilcoxon signed-rank p (`vbi_exudyn.seismic_traffic.statistics`).", "",
            S.statistics_markdown(stats), "",
            "Significant effects (Wilcoxon p < 0.05): " + ("; ".join(S.significant_effects(stats)) or "none") + ".", "",
            "## Energy partition", "",
-           "Share of the input energy at the end of the run, mean over the runs of each case (`vbi_study.energy`). "
+           "Share of the input energy at the end of the run, mean over the runs of each case (`seismic_traffic.energy`). "
            "`closure_max` = max |balance error| / max |input| over the run; the check is ≤ 2 %.", "",
            md_table(er, ["case", "runs", "input_MJ"] + list(E.TERMS) + ["closure_max"]), "",
            "## Traffic-mass sweep", "",

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import vbi_exudyn as vx
-from vbi_exudyn.vbi_study import load_model, modal
+from vbi_exudyn.seismic_traffic import load_model, modal
 
 rv = load_model("reference_viaduct")
 L, EI, M = 30.0, rv.DECK["E"] * rv.DECK["I"], rv.DECK["mass_per_length"]
@@ -111,7 +111,7 @@ def test_effective_masses_reference_viaduct():
     (legacy fixed/movable layout, 4 elements per span, bridge alone). Measured: longitudinal
     94.4 % (6 modes), 99.0 % (40); vertical 67.5 % (6), 96.5 % (40); the first mode alone 83.9 %
     longitudinal. The total mass rᵀ M r equals deck + piers (columns and caps) by hand to 1e-9."""
-    from vbi_exudyn.vbi_study import cases as C
+    from vbi_exudyn.seismic_traffic import cases as C
 
     cfg = C.CaseConfig(elements_per_span=4, max_per_lane=3, duration=4.0)
     sc = C.build_case("bridge_alone", record=None, cfg=cfg).replace(duration=0.01, dt=0.002)
@@ -197,7 +197,7 @@ def test_partners_and_demand_on_the_reference_viaduct():
     partner is a vehicle-longitudinal mode with the same deck shape (MAC ≥ 0.8) at the vehicles'
     tyre-spring frequency (measured 1.955 Hz) with little effective mass (0.09 %)."""
     from vbi_exudyn.records import default_record
-    from vbi_exudyn.vbi_study import cases as C
+    from vbi_exudyn.seismic_traffic import cases as C
 
     cfg = C.CaseConfig(elements_per_span=4, max_per_lane=3, duration=4.0)
     bsc, csc = (C.build_case(c, record=None, cfg=cfg).replace(duration=0.01, dt=0.002) for c in ("bridge_alone", "parked"))

@@ -156,7 +156,7 @@ class StudyConfig:
         vx.errors.check_count("config.elements_per_span", self.elements_per_span, minimum=1)
 
     def case_config(self, seed: int) -> C.CaseConfig:
-        """The v1 :class:`~vbi_exudyn.vbi_study.cases.CaseConfig` of the traffic generators."""
+        """The v1 :class:`~vbi_exudyn.seismic_traffic.cases.CaseConfig` of the traffic generators."""
         return C.CaseConfig(layout=self.layout, elements_per_span=self.elements_per_span, duration=self.duration,
                             dt=self.dt, traffic_seed=int(seed), lanes=self.lanes, max_per_lane=self.max_per_lane)
 
@@ -356,7 +356,7 @@ def build(case: str, *, record, cfg: Optional[StudyConfig] = None, seed: int = 1
 
 def prepare_pair(horizontal, vertical, duration: float):
     """(horizontal, vertical or None) cut to the same ``duration`` window (the horizontal's, see
-    :func:`~vbi_exudyn.vbi_study.cases.prepare_record`); the vertical is resampled to the
+    :func:`~vbi_exudyn.seismic_traffic.cases.prepare_record`); the vertical is resampled to the
     horizontal's time step when it differs (both components of one station start together)."""
     start = C.record_window(horizontal, duration)
     h = C.window(horizontal, start, duration)

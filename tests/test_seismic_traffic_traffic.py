@@ -6,8 +6,8 @@ import pytest
 
 import vbi_exudyn as vx
 from vbi_exudyn.errors import PlausibilityWarning
-from vbi_exudyn.vbi_study import cases as C
-from vbi_exudyn.vbi_study import traffic as tr
+from vbi_exudyn.seismic_traffic import cases as C
+from vbi_exudyn.seismic_traffic import traffic as tr
 
 L = 90.0
 LANES = tr.lanes_from_data()

@@ -1,4 +1,4 @@
-"""Statistics of the traffic study's paired ratios (vbi_exudyn.vbi_study.statistics) against
+"""Statistics of the traffic study's paired ratios (vbi_exudyn.seismic_traffic.statistics) against
 numpy by hand and scipy.stats, the per-component metrics against the channels of a hand-built
 Results, and the report's statistics section and wall times. No simulation: all fast."""
 from __future__ import annotations
@@ -12,8 +12,8 @@ from scipy import stats
 
 import vbi_exudyn as vx
 from vbi_exudyn.results import Results
-from vbi_exudyn.vbi_study import comparison, report
-from vbi_exudyn.vbi_study import statistics as S
+from vbi_exudyn.seismic_traffic import comparison, report
+from vbi_exudyn.seismic_traffic import statistics as S
 
 # a small hand table: 4 records, one seed; case/alone ratios 1.10, 1.20, 0.90, 1.05
 HAND = [
@@ -322,7 +322,7 @@ def test_two_record_quick_study_statistics(tmp_path):
     pd = pytest.importorskip("pandas")
     import importlib.util
 
-    from vbi_exudyn.vbi_study import MODELS_DIR
+    from vbi_exudyn.seismic_traffic import MODELS_DIR
 
     spec = importlib.util.spec_from_file_location("tvba_stats", MODELS_DIR / "studies" / "traffic_vs_bridge_alone.py")
     mod = importlib.util.module_from_spec(spec)

@@ -9,7 +9,7 @@ The published study (the seed of this project) claims that moving vehicles
 5. let out-of-phase modes dissipate energy otherwise dissipated by the bearings.
 
 :func:`claims_table` answers each with our numbers: the geometric-mean ratio to the bridge
-alone with its bootstrap CI and Wilcoxon p (from :func:`vbi_exudyn.vbi_study.statistics.ratio_statistics`),
+alone with its bootstrap CI and Wilcoxon p (from :func:`vbi_exudyn.seismic_traffic.statistics.ratio_statistics`),
 for the cases that exist. Claims about *moving* vehicles are "pending the rolling tyre model
 (issue 13)": the spring-held ``moving_held`` case is shown only as the sensitivity it is, and the
 parked / added-mass cases show what the traffic's mass and parked dynamics do.
@@ -63,9 +63,9 @@ def claims_table(stats, *, modal=None, energy_rows=None, cases=("parked", "added
                  held_frequencies=None, T1=None) -> list:
     """Rows {claim, published, ours, why} of the claims table.
 
-    ``stats``: rows of :func:`~vbi_exudyn.vbi_study.statistics.ratio_statistics` (metrics of
+    ``stats``: rows of :func:`~vbi_exudyn.seismic_traffic.statistics.ratio_statistics` (metrics of
     :data:`CLAIMS`, energy ratios included); ``modal``: the study's modal.json dict (governing
-    mode per case, spectral demand); ``energy_rows``: :func:`vbi_exudyn.vbi_study.energy.partition_table`."""
+    mode per case, spectral demand); ``energy_rows``: :func:`vbi_exudyn.seismic_traffic.energy.partition_table`."""
     stats = list(stats)
     have = {r["case"] for r in stats}
     cases = [c for c in cases if c in have]

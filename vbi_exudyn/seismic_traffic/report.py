@@ -144,7 +144,7 @@ def settings_with_wall_times(settings: dict, df) -> dict:
 
 def statistics_section(df, stats=None) -> list:
     """Lines of the report's statistics section: one table per metric (rows: cases) from
-    :func:`vbi_exudyn.vbi_study.statistics.ratio_statistics`, then the significant effects in words."""
+    :func:`vbi_exudyn.seismic_traffic.statistics.ratio_statistics`, then the significant effects in words."""
     from . import statistics as S
 
     if stats is None:
@@ -156,7 +156,7 @@ def statistics_section(df, stats=None) -> list:
     sig = S.significant_effects(rows)
     txt = ["## Statistics of the ratios to the bridge-alone case", "",
            "Per metric and case, over the records (traffic seeds of one record averaged in log first; "
-           "records are the resampling unit, see `vbi_exudyn.vbi_study.statistics`): geometric mean (GM) of "
+           "records are the resampling unit, see `vbi_exudyn.seismic_traffic.statistics`): geometric mean (GM) of "
            f"the ratio, its bootstrap 95 % confidence interval ({rows[0]['ci_method']}, seeded), the "
            "record-to-record log standard deviation β (ddof = 1) and the pooled within-record β over the "
            "seeds, and the two-sided paired Wilcoxon signed-rank test of ln(case) against ln(bridge alone). "
@@ -207,7 +207,7 @@ _PROP_HEAD = ["Γ_x", "M*_x/M", "Γ_y", "M*_y/M", "ζ"]
 
 def modal_section(modal: dict) -> list:
     """Lines of the report's "Modal explanation" section from ``modal.json``
-    (:func:`vbi_exudyn.vbi_study.modal.modal_comparison` + :func:`~vbi_exudyn.vbi_study.modal.explanation`);
+    (:func:`vbi_exudyn.seismic_traffic.modal.modal_comparison` + :func:`~vbi_exudyn.seismic_traffic.modal.explanation`);
     parts whose keys are missing (an older modal.json) are left out."""
     has = bool(modal.get("bridge")) and "zeta" in modal["bridge"][0]
     pc = _PROP_COLS if has else []
@@ -359,7 +359,7 @@ def modal_figures(records: dict, modal: dict, out: Path) -> list:
 
 
 def write_report(out: Path, *, df, modal: dict, figures: list, notes: list, settings: dict, stats=None) -> Path:
-    """Write ``out/report.md``. ``stats``: a :func:`~vbi_exudyn.vbi_study.statistics.ratio_statistics`
+    """Write ``out/report.md``. ``stats``: a :func:`~vbi_exudyn.seismic_traffic.statistics.ratio_statistics`
     table (default: computed from ``df``)."""
     from .comparison import BRIDGE_METRICS
 

@@ -59,6 +59,15 @@ def config(p) -> F.StudyConfig:
                          max_per_lane=int(p["max_per_lane"]) or None, vertical=bool(p["vertical"]))
 
 
+def build(**p) -> vx.Scenario:
+    """Model-script interface (``vbi-exudyn run``): the first case of ``families`` under the first
+    record of the suite, at the main level, traffic seed 1."""
+    p = {**PARAMETERS, **p}
+    sr = I.suite(p["suite"], limit=1, vertical=bool(p["vertical"]), layout=p["layout"])[0]
+    case = case_list(p)[0]
+    return F.build(case, record=sr.horizontal, vertical=sr.vertical, cfg=config(p), seed=1, name=f"{sr.name}__{case}")
+
+
 def _floats(s):
     return tuple(float(x) for x in str(s).split(",") if x.strip())
 

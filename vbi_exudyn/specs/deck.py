@@ -716,9 +716,20 @@ class DeckSpec:
             names.append(ln.name)
         sub = self.has_substructure
         for i, s in enumerate(sup):
-            if s.kind in HYSTERETIC_KINDS or s.gap is not None:
+            if s.kind in HYSTERETIC_KINDS:
+                from ..hysteresis import Bilinear
+
+                if type(s.law) is not Bilinear:
+                    raise SpecError(f"deck.supports[{i}].law", type(s.law).__name__,
+                                    "a spatial lead-rubber / HDR bearing needs law='bilinear' (the coupled circular "
+                                    "bilinear law in plan); the bidirectional Bouc-Wen law is not built yet")
+                if s.transverse not in (None, "fixed"):
+                    raise SpecError(f"deck.supports[{i}].transverse", s.transverse,
+                                    "a rubber bearing's law acts in z as in x (None) or a key ties z ('fixed')")
+            if (s.kind in HYSTERETIC_KINDS or s.gap is not None) and not sub:
                 raise SpecError(f"deck.supports[{i}].kind", s.kind if s.gap is None else f"gap={s.gap}",
-                                "lead-rubber / HDR bearings and stoppers are not built in a spatial model yet")
+                                "lead-rubber / HDR bearings and stoppers in a spatial model need bearing_offsets (or a "
+                                "pier): they are built by the spatial substructure, not by the core deck supports")
             if s.kind == "friction" and not sub:
                 raise SpecError(f"deck.supports[{i}].kind", s.kind,
                                 "friction bearings in a spatial model need bearing_offsets (or a pier): they are "

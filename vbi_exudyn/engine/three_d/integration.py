@@ -34,7 +34,9 @@ def build_substructure_for(mbs, scenario, deck: BuiltDeck3D, grounds: Dict[str, 
         pier = (s.pier.name or f"pier{i}") if s.pier is not None else None
         zs = s.bearing_offsets or (0.0,)
         trib = 0.5 * ((pos[i] - pos[i - 1]) if i > 0 else 0.0) + 0.5 * ((pos[i + 1] - pos[i]) if i + 1 < len(pos) else 0.0)
-        law = bearing_law(s, len(zs), dead_load=d.mass_per_length * trib * scenario.gravity)
+        # stopper default: the deck's axial stiffness EA / length, as planar (SupportSpec.k_stopper)
+        law = bearing_law(s, len(zs), dead_load=d.mass_per_length * trib * scenario.gravity,
+                          k_stopper=d.EA / d.length)
         for name, z in zip(s.bearing_names(line), zs):
             m = int(mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=deck.elements[e], localPosition=[float(lx), 0.0, float(z)])))
             sites.append(BearingSite(name=name, support=law, x=x, z=float(z), deck_marker=m, pier=pier))

@@ -519,6 +519,10 @@ def _run(model: CompiledSpatialModel, progress=None) -> Results:
                                  stacklevel=2)
     t_end = float(t_arr[-1]) if len(t_arr) else 0.0
     finished = ok is not False and err is None and t_end >= sc.duration - 0.5 * sc.dt and state["nonfinite"] is None
+    stopped = hooks.stop_reason is not None and err is None and state["nonfinite"] is None
+    if stopped:  # as planar (engine/model.py): a bearing left its seat, partial results, flagged, no exception
+        meta["stopped"], meta["stopped_time"] = hooks.stop_reason, hooks.stop_time
+        finished = False
     res = Results(time=t_arr, channels=ch, units=units, meta=meta, complete=finished)
     from ...validity import attach as _attach_validity
 
@@ -526,7 +530,7 @@ def _run(model: CompiledSpatialModel, progress=None) -> Results:
     _attach_validity(res, pier_heights={p.name: float(p.spec.height) for p in sub.piers} if sub is not None else {},
                      seat_lengths={b.site.name: b.site.support.seat_length for b in sub.bearings} if sub is not None else
                      {nm: s.seat_length for nm, s in zip(model._supports.names, sc.deck.supports)} if model._supports is not None else {})
-    if not finished:
+    if not finished and not stopped:
         # why: Exudyn's solver state after the failed step, named after the model's items
         from ..failure import diagnose
 

@@ -55,7 +55,7 @@ from ...hysteresis import biaxial as hbx
 from ..plasticity import yield_circle
 from ..result_meta import hinge_summary
 from ...specs.pier import PierSpec
-from .bearing import BearingLaw
+from .bearing import BearingLaw, stopper_force
 
 _OV = exu.OutputVariableType
 
@@ -138,7 +138,22 @@ class _Bearing:
     axes: Tuple[int, int, int] = (0, 0, 0)
     spring: int = -1            # CartesianSpringDamper (always present: relative motion read-out)
     friction_index: int = -1
+    hyst_index: int = -1        # index among the rubber (LRB / HDR) bearings
     ae: np.ndarray = None
+
+
+def _circular_trial(law: hbx.CircularBilinear, rows):
+    """Scalar trial of the coupled circular bilinear law from the committed ``rows`` = [a_x, a_z, r_x, r_z]
+    (committed deformation and plastic-part force), read at every call: (a_x, a_z) -> (M_x, M_z).
+    The kernel of :func:`vbi_exudyn.hysteresis.biaxial.biaxial_trial` for the user functions (radial
+    return :func:`..plasticity.yield_circle`); shared by the coupled pier hinges and the rubber bearings."""
+    ke, kb, R = (1.0 - law.b) * law.k0, law.b * law.k0, (1.0 - law.b) * law.My
+
+    def trial(ax, az):
+        rx, rz, _ = yield_circle(rows[2] + ke * (ax - rows[0]), rows[3] + ke * (az - rows[1]), R)
+        return kb * ax + rx, kb * az + rz
+
+    return trial
 
 
 class _BiaxialHinge:
@@ -154,20 +169,14 @@ class _BiaxialHinge:
         ix, iz = self.coords
         self.state = hbx.biaxial_initial(law, 1)
         self._rows = [0.0] * 4  # committed theta_x, theta_z, r_x, r_z, read by the force function
-        ke, kb, R = (1.0 - law.b) * law.k0, law.b * law.k0, (1.0 - law.b) * law.My
-        rows = self._rows
+        trial = _circular_trial(law, self._rows)
         sg = self.sign
 
         def force(mbs_, t, itemNumber, q, q_t):
-            thx, thz = sg * q[ix], sg * q[iz]
-            rx = rows[2] + ke * (thx - rows[0])
-            rz = rows[3] + ke * (thz - rows[1])
-            nr = (rx * rx + rz * rz) ** 0.5
-            if nr > R:
-                rx, rz = rx * R / nr, rz * R / nr
+            mx, mz = trial(sg * q[ix], sg * q[iz])
             # generalized forces are on the right-hand side: the hinge moment acts against theta
             f = [0.0] * n_coords
-            f[ix], f[iz] = -sg * (kb * thx + rx), -sg * (kb * thz + rz)
+            f[ix], f[iz] = -sg * mx, -sg * mz
             return f
 
         # no jacobianUserFunction: the modified Newton rarely updates the Jacobian (measured: once in a
@@ -209,8 +218,16 @@ class BuiltSubstructure3D:
     already committed for the step).
     """
 
-    def __init__(self, mbs, piers: List[_Pier], bearings: List[_Bearing], hinges: Optional[HingeSet]):
+    def __init__(self, mbs, piers: List[_Pier], bearings: List[_Bearing], hinges: Optional[HingeSet],
+                 hooks: Optional[StepHooks] = None, hyst_rows: Optional[list] = None):
         self._mbs = mbs
+        self._hooks = hooks
+        # rubber bearings: committed CircularBilinear states (one per bearing) and the rows their user
+        # functions read ([u_x, u_z, r_x, r_z] committed)
+        self._hyst = [b for b in bearings if b.site.support.kind == "hysteretic"]
+        self.hyst_state = [hbx.biaxial_initial(b.site.support.plan_law, 1) for b in self._hyst]
+        self._hyst_rows = hyst_rows if hyst_rows is not None else [[0.0] * 4 for _ in self._hyst]
+        self._hyst_bi = np.array([bearings.index(b) for b in self._hyst], dtype=int)
         self.piers = piers
         self.bearings = bearings
         self.hinges = hinges
@@ -271,8 +288,10 @@ class BuiltSubstructure3D:
         for b in self.bearings:
             s = b.site.support
             el = s.kind == "elastomeric"
-            out.append((float(s.kx) if el else 0.0, float(s.kz) if el else 0.0,
-                        float(s.k_stick) if s.kind == "friction" else None,
+            # a rubber bearing's recoverable energy |F|^2 / (2 K_1) (the planar F^2 / (2 K_1) of its law,
+            # engine/model.py), in the friction slot |V|^2 / (2 k)
+            k_el = float(s.k_stick) if s.kind == "friction" else float(s.plan_law.k0) if s.kind == "hysteretic" else None
+            out.append((float(s.kx) if el else 0.0, float(s.kz) if el else 0.0, k_el,
                         getattr(s, "rubber_thickness", None), getattr(s, "shear_strain_capacity", None)))
         return out
 
@@ -355,6 +374,15 @@ class BuiltSubstructure3D:
                     shear[i, c] = kk * d[i, ax] + cc * v[i, ax]
             if b.friction_index >= 0:
                 shear[i] = Vf[b.friction_index]
+            if b.hyst_index >= 0:
+                f = hbx.biaxial_trial(self.hyst_state[b.hyst_index], d[i, [0, 2]].reshape(1, 2))[0][0]
+                for c, ax in ((0, 0), (1, 2)):  # a keyed (tied) direction keeps its multiplier
+                    if not b.axes[ax]:
+                        shear[i, c] = f[c]
+            if s.gap_x is not None and not b.axes[0]:
+                shear[i, 0] += stopper_force(d[i, 0], s.gap_x, s.k_stopper)
+            if s.gap_z is not None and not b.axes[2]:
+                shear[i, 1] += stopper_force(d[i, 2], s.gap_z, s.k_stopper)
         return shear, normal
 
     def normal_forces(self, mbs=None) -> np.ndarray:
@@ -397,6 +425,11 @@ class BuiltSubstructure3D:
             for j, s in enumerate(self.friction_state.slip):
                 self._slip[j][0], self._slip[j][1] = float(s[0]), float(s[1])
             self._max_slip = np.maximum(self._max_slip, np.hypot(*self.friction_state.slip.T))
+        for j, b in enumerate(self._hyst):
+            st = hbx.biaxial_commit(self.hyst_state[j], d[self._hyst_bi[j], [0, 2]].reshape(1, 2))
+            self.hyst_state[j] = st
+            row = self._hyst_rows[j]
+            row[0], row[1], row[2], row[3] = (float(v) for v in (*st.theta[0], *st.r[0]))
         if self.piers:
             q = np.asarray(mbs.systemData.GetODE2Coordinates())
             for p in self.piers:
@@ -405,8 +438,13 @@ class BuiltSubstructure3D:
                     b.commit(b.sign * q[p.ltg[list(b.coords)]], t)
         hr = np.abs(d[:, [0, 2]])
         now = np.any(hr > self._seat, axis=1)
-        self._t_unseated[now & ~self.unseated] = t
+        new = now & ~self.unseated
+        self._t_unseated[new] = t
         self.unseated |= now
+        if new.any() and self._hooks is not None and self._steps > 0:
+            # as the planar bearings (engine/substructure.py seat_check): the deck has lost its support
+            # there, the run stops after this (recorded) step, meta["stopped"] = "unseated"
+            self._hooks.request_stop("unseated", t)
 
     def energy_items(self) -> list:
         """Energy items of the piers and bearings (:mod:`vbi_exudyn.engine.energy`): base hinges
@@ -646,11 +684,13 @@ def _seat_node(mbs, ground_node: int, pos) -> int:
     return int(mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=n)))
 
 
-def _build_bearing(mbs, site: BearingSite, support_marker: int, friction_index: int, sub_ref) -> _Bearing:
+def _build_bearing(mbs, site: BearingSite, support_marker: int, friction_index: int, sub_ref,
+                   hyst_index: int = -1, hyst_rows=None) -> _Bearing:
     s = site.support
     cx, cz = s.horizontal_constrained()
     axes = (int(cx), int(s.vertical_rigid), int(cz))
-    b = _Bearing(site=site, support_marker=support_marker, axes=axes, friction_index=friction_index)
+    b = _Bearing(site=site, support_marker=support_marker, axes=axes, friction_index=friction_index,
+                 hyst_index=hyst_index)
     mk = [support_marker, int(site.deck_marker)]
     if any(axes):
         b.joint = _add(mbs, eii.ObjectJointSpherical, markerNumbers=mk, constrainedAxes=list(axes))
@@ -663,13 +703,61 @@ def _build_bearing(mbs, site: BearingSite, support_marker: int, friction_index: 
     if s.kind == "friction":
         k = [s.k_stick, ky, s.k_stick]
         c = [0.0, cy, 0.0]
+    if s.kind == "hysteretic":  # nominal (the user function gives the force); K_1 in plan
+        k, c = [s.plan_law.k0, ky, s.plan_law.k0], [0.0, cy, 0.0]
     b.spring = _add(mbs, eii.ObjectConnectorCartesianSpringDamper, markerNumbers=mk, stiffness=k, damping=c)
+    stops = _stops(s, axes)
     if s.kind == "friction":
-        mbs.SetObjectParameter(b.spring, "springForceUserFunction", _friction_uf(sub_ref, friction_index, s, ky, cy))
+        mbs.SetObjectParameter(b.spring, "springForceUserFunction", _friction_uf(sub_ref, friction_index, s, ky, cy, stops))
+    elif s.kind == "hysteretic":
+        mbs.SetObjectParameter(b.spring, "springForceUserFunction", _rubber_uf(s, hyst_rows[hyst_index], ky, cy, stops))
+    elif stops is not None:
+        mbs.SetObjectParameter(b.spring, "springForceUserFunction", _linear_stopper_uf(k, c, stops))
     return b
 
 
-def _friction_uf(sub_ref, j: int, s: BearingLaw, ky: float, cy: float):
+def _stops(s: BearingLaw, axes):
+    """(x, z) -> stopper forces of the bearing's free horizontal axes with a gap (None: no stopper)."""
+    gx = s.gap_x if (s.gap_x is not None and not axes[0]) else None
+    gz = s.gap_z if (s.gap_z is not None and not axes[2]) else None
+    if gx is None and gz is None:
+        return None
+    ks = float(s.k_stopper)
+
+    def stops(ux, uz):
+        return (float(stopper_force(ux, gx, ks)) if gx is not None else 0.0,
+                float(stopper_force(uz, gz, ks)) if gz is not None else 0.0)
+
+    return stops
+
+
+def _linear_stopper_uf(k, c, stops):
+    """Linear spring-damper plus the stoppers (elastomeric, fixed with a keyed gap, movable with a limit)."""
+    kx, ky, kz = (float(v) for v in k)
+    cx, cy, cz = (float(v) for v in c)
+
+    def force(mbs, t, itemNumber, u, v, stiffness, damping, offset):
+        sx, sz = stops(u[0], u[2])
+        return [kx * u[0] + cx * v[0] + sx, ky * u[1] + cy * v[1], kz * u[2] + cz * v[2] + sz]
+
+    return force
+
+
+def _rubber_uf(s: BearingLaw, rows, ky: float, cy: float, stops):
+    """LRB / HDR in plan: the coupled circular bilinear trial from the committed state (+ stoppers)."""
+    trial = _circular_trial(s.plan_law, rows)
+
+    def force(mbs, t, itemNumber, u, v, stiffness, damping, offset):
+        fx, fz = trial(u[0], u[2])
+        if stops is not None:
+            sx, sz = stops(u[0], u[2])
+            fx, fz = fx + sx, fz + sz
+        return [fx, ky * u[1] + cy * v[1], fz]
+
+    return force
+
+
+def _friction_uf(sub_ref, j: int, s: BearingLaw, ky: float, cy: float, stops=None):
     k = float(s.k_stick)
 
     def friction_force(mbs, t, itemNumber, u, v, stiffness, damping, offset):
@@ -677,6 +765,9 @@ def _friction_uf(sub_ref, j: int, s: BearingLaw, ky: float, cy: float):
         sl = sub._slip[j]
         # trial force from the committed slip only, radial return onto |(fx, fz)| <= mu N
         fx, fz, _ = yield_circle(k * (u[0] - sl[0]), k * (u[2] - sl[1]), sub._limit[j])
+        if stops is not None:
+            sx, sz = stops(u[0], u[2])
+            fx, fz = fx + sx, fz + sz
         return [fx, ky * u[1] + cy * v[1], fz]
 
     return friction_force
@@ -742,6 +833,7 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
     sub_ref = [None]  # the friction user functions read the state of the finished object
     bearings = []
     nf = 0
+    hyst_rows = []
     for s in sites:
         if s.pier is not None:
             p = built[s.pier]
@@ -756,8 +848,12 @@ def build_substructure_3d(mbs, *, sites: Sequence[BearingSite], piers: Mapping[s
         fi = -1
         if s.support.kind == "friction":
             fi, nf = nf, nf + 1
-        bearings.append(_build_bearing(mbs, s, sm, fi, sub_ref))
-    sub = BuiltSubstructure3D(mbs, list(built.values()), bearings, hinges)
+        hi = -1
+        if s.support.kind == "hysteretic":
+            hi = len(hyst_rows)
+            hyst_rows.append([0.0] * 4)
+        bearings.append(_build_bearing(mbs, s, sm, fi, sub_ref, hi, hyst_rows))
+    sub = BuiltSubstructure3D(mbs, list(built.values()), bearings, hinges, hooks=hooks, hyst_rows=hyst_rows)
     sub_ref[0] = sub
     hooks.pre_step.append(sub._pre_step)
     hooks.post_step.append(sub._post_step)

@@ -116,8 +116,9 @@ def test_spatial_only_field_in_a_planar_model_names_the_field(name, build, field
     ("friction on the core supports", lambda: _deck("spatial", supports=(vx.pinned(), vx.friction_bearing(mu=0.1, k_stick=1e8),
                                                                            vx.roller())),
      "deck.supports[1].kind", "friction bearings"),
-    ("stopper in spatial", lambda: _deck("spatial", supports=(vx.fixed_bearing(gap=0.01), vx.roller(), vx.roller())),
-     "deck.supports[0].kind", "not built in a spatial model"),
+    # stoppers are built by the spatial substructure (tests/test_bearings_spatial.py), not by the core supports
+    ("stopper on the core supports", lambda: _deck("spatial", supports=(vx.fixed_bearing(gap=0.01), vx.roller(), vx.roller())),
+     "deck.supports[0].kind", "need bearing_offsets"),
     ("nothing transverse", lambda: _deck("spatial", supports=(vx.pinned(transverse="free"), vx.roller(transverse="free"),
                                                                 vx.roller(transverse="free"))),
      "deck.supports.transverse", "transversely"),

@@ -131,7 +131,10 @@ class SupportSpec:
         Transverse stiffness [N/m] and damping [N s/m] of the line (``transverse='spring'``,
         elastomeric bearings).
     seat_width : float, optional
-        Transverse seat [m]: a relative displacement beyond it is flagged as unseating.
+        Transverse seat [m]: a relative displacement beyond it unseats the bearing; as with
+        ``seat_length`` the run then stops (``meta["stopped"] = "unseated"``; bearings of the
+        spatial substructure, i.e. lines with ``bearing_offsets`` or a pier; the core axis
+        supports only flag it in ``bearing/<line>/unseated``).
     bearing_offsets : tuple of float
         z [m] of the line's bearings (within the deck width). Empty (default): the deck sits
         on the line at its axis, with a torsion fork (core supports). Given (or a pier on the
@@ -140,6 +143,21 @@ class SupportSpec:
         same; a pier line without offsets has one bearing at z = 0. Bearing channels are
         ``bearing/<line>/...`` for one bearing, ``bearing/<line>L`` / ``<line>R`` for two (left
         at z < 0, right at z > 0), ``bearing/<line>_<k>`` (k = 1 ... in the given order) otherwise.
+
+    In a spatial model (the bearings of the substructure, engine/three_d/bearing.py):
+
+    * ``gap`` / ``k_stopper`` act in x as in planar, and in z unless the bearing is a guide: a
+      fixed bearing keyed in z has the key's clearance all round, a bearing free or elastic in z
+      has it as its transverse movement limit, a movable bearing guided in z (``transverse=
+      'fixed'``) stays tied; the axes stop independently. ``k_stopper`` is the line's (split
+      between its bearings), default EA / deck length as planar.
+    * ``lead_rubber`` / ``high_damping_rubber`` with the bilinear law act in plan with the coupled
+      circular bilinear law (:class:`vbi_exudyn.hysteresis.biaxial.CircularBilinear`, the planar law
+      along any fixed direction), in z as in x unless ``transverse='fixed'`` keys z; the Bouc-Wen
+      law (``law='bouc_wen'``) has no bidirectional form here yet and is refused. The shear strain is
+      the resultant |(u_x, u_z)| / t_r.
+    * uplift: none, in either dimension: the vertical support is a constraint or a linear
+      spring-damper and holds in tension (the normal force then reads negative).
     """
 
     kind: str = "pinned"

@@ -64,21 +64,28 @@ def _onset(t, u, gap):
 
 
 # ----------------------------------------------------------------------- LRB / HDR vs planar
-@pytest.mark.parametrize("kind", ["lrb", "hdr"])
+@pytest.mark.parametrize("kind", ["lrb", "hdr",
+                                  # ~25 s: the planar Bouc-Wen commit is numpy, sub-stepped (3 ms per step)
+                                  pytest.param("lrb_bouc_wen", marks=pytest.mark.slow)])
 def test_rubber_bearing_matches_planar_under_longitudinal_shaking(kind):
     """The block on an LRB / HDR line (bilinear) and a frictionless roller line (free in z in the
     spatial model), 4 s of the built-in JRA L2 record. Measured LRB (peak 1.35 t_r, 50 u_y): relative
     displacement max deviation 5.2e-7 of the peak, line shear 1.3e-6 of its peak, dissipated energy
-    1.4e-7, energy balance 9.4e-8 of the peak input (planar 7.4e-8); HDR alike.
+    1.4e-7, energy balance 9.4e-8 of the peak input (planar 7.4e-8); HDR alike; LRB Bouc-Wen (n = 2,
+    the bidirectional law of Park, Wen & Ang along x, RK4 sub-steps vs the planar implicit
+    trapezoidal ones; 3 s, peak 17 u_y): 1.0e-6 / 1.8e-6 / 3e-9, energy balance 2.4e-7.
     Tolerances: 1e-5 (displacement, shear, dissipated energy), energy balance 1e-6."""
-    h = _record(4.0)
-    if kind == "lrb":
+    T = 3.0 if kind == "lrb_bouc_wen" else 4.0
+    h = _record(T)
+    if kind == "lrb_bouc_wen":
+        b = _lrb("A1", law="bouc_wen")
+    elif kind == "lrb":
         b = _lrb("A1")
     else:
         b = vx.high_damping_rubber_bearing(rubber_area=0.2, rubber_thickness=0.1, G=1.0e6, damping_ratio=0.15, name="A1")
     roller = vx.movable_bearing(mu=0.0, name="A2")
-    r2 = vx.simulate(_scenario("planar", (b, roller), longitudinal=h))
-    r3 = vx.simulate(_scenario("spatial", (b, roller), longitudinal=h, spatial=({}, {"transverse": "free"})))
+    r2 = vx.simulate(_scenario("planar", (b, roller), duration=T, longitudinal=h))
+    r3 = vx.simulate(_scenario("spatial", (b, roller), duration=T, longitudinal=h, spatial=({}, {"transverse": "free"})))
     assert r2.complete and r3.complete
     u2, u3 = r2["bearing/A1/ux_rel"], r3["bearing/A1L/ux_rel"]
     peak = np.abs(u2).max()
@@ -142,10 +149,10 @@ def _newmark_circular_block(m, k0, Fy, b, ag, dt):
 def test_bidirectional_lrb_block_vs_newmark_reference():
     """The block on two LRB lines (four bearings) under a longitudinal and a transverse record (the
     built-in horizontal record and the same record 1.3 s later at 0.8, as tests/test_energy_spatial.py),
-    against the 2-DOF Newmark reference (dt / 4) on the sum law CircularBilinear(2 K1, 2 F_y, b).
+    against the 2-DOF Newmark reference (dt / 2) on the sum law CircularBilinear(2 K1, 2 F_y, b).
     Measured (4 s, dt 1 ms, peak resultant 1.26 t_r = 35 u_y): ux / uz max deviation 9.2e-4 / 9.2e-4
-    of the resultant peak, shear x / z 1.2e-3 / 1.5e-3 of its peak (the reference itself moves 3.3e-4
-    from dt/2 to dt/4), the four bearings within 2.6e-5 of each other, energy balance 5.1e-8 of the
+    of the resultant peak, shear x / z 1.2e-3 / 1.5e-3 of its peak (with the reference at dt/4; it
+    moves 3.3e-4 from dt/2 to dt/4), the four bearings within 2.6e-5 of each other, energy balance 5.1e-8 of the
     peak input. Tolerances: 5e-3 of the peaks, 1e-3 between bearings, energy balance 1e-4 (issue-12
     guard 2 %). The coupling matters: two uncoupled 1D bilinear laws are 27 % of the peak off the
     reference (asserted > 5 %), so a decoupled plan law fails this test."""
@@ -156,7 +163,7 @@ def test_bidirectional_lrb_block_vs_newmark_reference():
     assert res.complete
     law = lines[0].law
     m = L * M
-    dr = dt / 4
+    dr = dt / 2
     t_ref = np.arange(0.0, T + 0.5 * dr, dr)
     ag = np.stack([np.interp(t_ref, np.arange(len(h.acc)) * h.dt, h.acc) for h in (hx, hz)], axis=1)
     u_ref, F_ref = _newmark_circular_block(m, 2 * law.k0, 2 * law.My, law.b, ag, dr)
@@ -186,10 +193,68 @@ def test_bidirectional_lrb_block_vs_newmark_reference():
     assert res.meta["energy"]["max_error_over_max_input"] < 1e-4
     assert res.meta["bearings"]["A1L"]["shear_strain_max"] == pytest.approx(np.hypot(ux, uz).max() / T_R, rel=1e-12)
     # an uncoupled pair of 1D laws is visibly different (the test can tell coupled from decoupled)
-    ux1, _ = _newmark_circular_block(m, 2 * law.k0, 2 * law.My, law.b, np.stack([ag[:, 0], 0 * ag[:, 0]], 1), dr)
-    uz1, _ = _newmark_circular_block(m, 2 * law.k0, 2 * law.My, law.b, np.stack([ag[:, 1], 0 * ag[:, 1]], 1), dr)
-    dev = max(np.abs(ux1[:, 0] - u_ref[:, 0]).max(), np.abs(uz1[:, 0] - u_ref[:, 1]).max()) / peak
+    a1 = ag[::2]  # at dt: enough to tell 27 % from 0.1 %
+    ux1, _ = _newmark_circular_block(m, 2 * law.k0, 2 * law.My, law.b, np.stack([a1[:, 0], 0 * a1[:, 0]], 1), dt)
+    uz1, _ = _newmark_circular_block(m, 2 * law.k0, 2 * law.My, law.b, np.stack([a1[:, 1], 0 * a1[:, 1]], 1), dt)
+    dev = max(np.abs(ux1[:, 0] - u_ref[::2, 0]).max(), np.abs(uz1[:, 0] - u_ref[::2, 1]).max()) / peak
     assert dev > 0.05
+
+
+def _pwa_block(m, k0, Fy, alpha, beta, gamma, hx, hz, T):
+    """Reference: block of mass ``m`` on the bidirectional Bouc-Wen law of Park, Wen & Ang (1986), n = 2,
+    written here from the paper's equations (not the package's), integrated by scipy (RK45,
+    rtol 1e-9) under the records' accelerations (linear between samples)."""
+    from scipy.integrate import solve_ivp
+
+    uy = Fy / k0
+    tx, tz = np.arange(len(hx.acc)) * hx.dt, np.arange(len(hz.acc)) * hz.dt
+
+    def rhs(t, y):
+        ux, uz, vx_, vz, zx, zz = y
+        cx = beta * np.sign(vx_ * zx) + gamma
+        cz = beta * np.sign(vz * zz) + gamma
+        dzx = (vx_ - zx * zx * cx * vx_ - zx * zz * cz * vz) / uy
+        dzz = (vz - zx * zz * cx * vx_ - zz * zz * cz * vz) / uy
+        fx = alpha * k0 * ux + (1 - alpha) * Fy * zx
+        fz = alpha * k0 * uz + (1 - alpha) * Fy * zz
+        return [vx_, vz, -fx / m - np.interp(t, tx, hx.acc), -fz / m - np.interp(t, tz, hz.acc), dzx, dzz]
+
+    sol = solve_ivp(rhs, (0.0, T), np.zeros(6), method="RK45", rtol=1e-9, atol=1e-12, max_step=2e-3, dense_output=True)
+    return sol
+
+
+@pytest.mark.slow  # ~20-30 s: Python Bouc-Wen sub-steps in four bearings' user functions
+def test_bidirectional_bouc_wen_lrb_block_vs_park_wen_ang_reference():
+    """The block on two LRB lines with the Bouc-Wen law (n = 2) under the two horizontal records of
+    :func:`test_bidirectional_lrb_block_vs_newmark_reference`, 3 s, against a scipy integration of
+    the block on the sum law (Park, Wen & Ang 1986 with k0 = 2 K1, Fy = 2 F_y). Measured (peak 1.1 t_r,
+    30 u_y): ux / uz max deviation 3.4e-5 / 8.2e-5 of the resultant peak (tolerance 5e-4), shear x / z
+    6.3e-5 / 2.5e-4 of its peak (1e-3), energy balance 7.4e-8 (1e-4). The resultant |z| reaches 1
+    and stays within 1.00005 (the circle is not exactly invariant when the sgn terms differ)."""
+    T, dt = 3.0, 1e-3
+    hx, hz = _record(T), _record(T, offset=1.3, scale=0.8)
+    lines = (_lrb("A1", law="bouc_wen"), _lrb("A2", law="bouc_wen"))
+    res = vx.simulate(_scenario("spatial", lines, duration=T, dt=dt, energy=True, longitudinal=hx, transverse=hz))
+    assert res.complete
+    law = lines[0].law
+    sol = _pwa_block(L * M, 2 * law.k0, 2 * law.My, law.alpha, law.beta, law.gamma, hx, hz, T)
+    t = res.time
+    y = sol.sol(t)
+    ux, uz = res["bearing/A1L/ux_rel"], res["bearing/A1L/uz_rel"]
+    peak = np.hypot(y[0], y[1]).max()
+    assert peak > 10 * law.theta_y
+    assert np.abs(ux - y[0]).max() < 5e-4 * peak
+    assert np.abs(uz - y[1]).max() < 5e-4 * peak
+    Fx = _line_sum(res, "A1", "shear_force") + _line_sum(res, "A2", "shear_force")
+    Fz = _line_sum(res, "A1", "shear_force_z") + _line_sum(res, "A2", "shear_force_z")
+    a, k0, Fy = law.alpha, 2 * law.k0, 2 * law.My
+    Fx_ref, Fz_ref = a * k0 * y[0] + (1 - a) * Fy * y[4], a * k0 * y[1] + (1 - a) * Fy * y[5]
+    Fpk = np.hypot(Fx_ref, Fz_ref).max()
+    assert np.abs(Fx - Fx_ref).max() < 1e-3 * Fpk
+    assert np.abs(Fz - Fz_ref).max() < 1e-3 * Fpk
+    zr = np.hypot(Fx - a * k0 * ux, Fz - a * k0 * uz) / ((1 - a) * Fy)
+    assert 0.99 < zr.max() < 1.001
+    assert res.meta["energy"]["max_error_over_max_input"] < 1e-4
 
 
 # ----------------------------------------------------------------------- gap + stopper vs planar
@@ -306,10 +371,10 @@ def test_unseating_stops_the_run_as_in_planar():
 
 # ----------------------------------------------------------------------- bad input
 def test_spatial_rubber_bearing_bad_input_names_the_field():
-    bw = _lrb("A1", law="bouc_wen")
+    bw3 = _lrb("A1", law="bouc_wen", bouc_wen_n=3.0)  # Park, Wen & Ang's bidirectional form is n = 2
     with pytest.raises(SpecError) as e:
-        _scenario("spatial", (bw, vx.movable_bearing(mu=0.0, name="A2")))
-    assert e.value.field == "deck.supports[0].law" and "bilinear" in str(e.value)
+        _scenario("spatial", (bw3, vx.movable_bearing(mu=0.0, name="A2")))
+    assert e.value.field == "deck.supports[0].law" and "n = 2" in str(e.value)
     with pytest.raises(SpecError) as e:
         _scenario("spatial", (_lrb("A1"), vx.movable_bearing(mu=0.0, name="A2")), spatial=({"transverse": "free"}, {}))
     assert e.value.field == "deck.supports[0].transverse"

@@ -153,9 +153,9 @@ class SupportSpec:
       between its bearings), default EA / deck length as planar.
     * ``lead_rubber`` / ``high_damping_rubber`` with the bilinear law act in plan with the coupled
       circular bilinear law (:class:`vbi_exudyn.hysteresis.biaxial.CircularBilinear`, the planar law
-      along any fixed direction), in z as in x unless ``transverse='fixed'`` keys z; the Bouc-Wen
-      law (``law='bouc_wen'``) has no bidirectional form here yet and is refused. The shear strain is
-      the resultant |(u_x, u_z)| / t_r.
+      along any fixed direction), with the Bouc-Wen law (``bouc_wen_n=2`` only) the bidirectional
+      Bouc-Wen law of Park, Wen & Ang (1986); in z as in x unless ``transverse='fixed'`` keys z.
+      The shear strain is the resultant |(u_x, u_z)| / t_r.
     * uplift: none, in either dimension: the vertical support is a constraint or a linear
       spring-damper and holds in tension (the normal force then reads negative).
     """
@@ -735,12 +735,12 @@ class DeckSpec:
         sub = self.has_substructure
         for i, s in enumerate(sup):
             if s.kind in HYSTERETIC_KINDS:
-                from ..hysteresis import Bilinear
+                from ..hysteresis import Bilinear, BoucWen
 
-                if type(s.law) is not Bilinear:
+                if not (type(s.law) is Bilinear or (type(s.law) is BoucWen and s.law.n == 2.0)):
                     raise SpecError(f"deck.supports[{i}].law", type(s.law).__name__,
-                                    "a spatial lead-rubber / HDR bearing needs law='bilinear' (the coupled circular "
-                                    "bilinear law in plan); the bidirectional Bouc-Wen law is not built yet")
+                                    "a spatial lead-rubber / HDR bearing needs a bilinear law or a Bouc-Wen law with "
+                                    "n = 2 (the bidirectional form of Park, Wen & Ang 1986 in plan)")
                 if s.transverse not in (None, "fixed"):
                     raise SpecError(f"deck.supports[{i}].transverse", s.transverse,
                                     "a rubber bearing's law acts in z as in x (None) or a key ties z ('fixed')")

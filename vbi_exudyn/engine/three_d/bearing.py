@@ -13,9 +13,10 @@ Planar features carried over (issue 12 item 4), each by the planar law, never a 
   along a fixed direction; the bidirectional plasticity model of LRBs of Huang, Fenves, Whittaker &
   Constantinou 2000 / OpenSees ``elastomericBearingPlasticity`` in 3D). Its values come from the
   planar factories (JRA 2017 Part V; EN 15129:2009 §8.2 for the bilinear idealisation).
-  The Bouc-Wen law is not carried over to plan yet (its bidirectional form, Park, Wen & Ang 1986,
-  EESD 14; Nagarajaiah, Reinhorn & Constantinou 1991, J. Struct. Eng. 117(7), is not in
-  :mod:`vbi_exudyn.hysteresis.biaxial`): a spatial model refuses it.
+  With the Bouc-Wen law (n = 2): the bidirectional Bouc-Wen model of Park, Wen & Ang 1986 (EESD
+  14(4)), the LRB model of Nagarajaiah, Reinhorn & Constantinou 1991 (J. Struct. Eng. 117(7)),
+  :class:`BidirectionalBoucWen` (the planar :class:`~vbi_exudyn.hysteresis.BoucWen` along a fixed
+  direction).
 * uplift: none. Bearings are bilateral in both dimensions (the planar vertical support is a
   constraint or a linear spring-damper, engine/substructure.py): a tension in the bearing reads as
   a negative normal force, never as a lift-off.
@@ -78,19 +79,83 @@ def stopper_force(u, gap, k):
     return np.sign(u) * k * np.maximum(np.abs(u) - gap, 0.0)
 
 
+@dataclass(frozen=True)
+class BidirectionalBoucWen:
+    """Bidirectional Bouc-Wen law in plan (Park, Wen & Ang 1986, EESD 14(4), n = 2; Nagarajaiah,
+    Reinhorn & Constantinou 1991, J. Struct. Eng. 117(7), eq. 3)::
+
+        F   = alpha k0 u + (1 - alpha) Fy z                  (u, z, F: 2-vectors in x-z)
+        u_y dz = [I - Omega] du,  u_y = Fy / k0,
+        Omega = [[z_x^2 c_x, z_x z_z c_z], [z_x z_z c_x, z_z^2 c_z]],  c_i = beta sgn(du_i z_i) + gamma
+
+    (A = 1; beta, gamma named as the planar law, where beta multiplies the sign term). Along a fixed
+    direction it is the planar :class:`~vbi_exudyn.hysteresis.BoucWen` with n = 2; with beta + gamma
+    = 1, |z| saturates at 1 in every direction (the circular yield of the bidirectional models).
+
+    Integration of a trial increment (committed u_c, z_c -> u): the straight path u_c -> u in
+    ``m = ceil(|du| / (substep u_y))`` equal sub-steps of classical RK4 (sgn terms from the sub-step's
+    direction and state); a deterministic function of the committed state and u, as the planar law.
+    Limits: n = 2 only (Park, Wen & Ang's form; OpenSees ``elastomericBearingBoucWen`` in 3D
+    generalises the exponent); no strength degradation, no coupling with the axial load.
+    """
+
+    k0: float
+    Fy: float
+    alpha: float
+    beta: float = 0.5
+    gamma: float = 0.5
+    substep: float = 0.05
+
+    @property
+    def u_y(self) -> float:
+        return self.Fy / self.k0
+
+    def trial(self, rows):
+        """Scalar trial from the committed ``rows`` = [u_x, u_z, z_x, z_z]: (u_x, u_z) -> (F_x, F_z, z_x, z_z)."""
+        uy, b, g, h = self.u_y, self.beta, self.gamma, self.substep * self.u_y
+        ka, kh = self.alpha * self.k0, (1.0 - self.alpha) * self.Fy
+
+        def rate(zx, zz, dx, dz):
+            cx = b * (1.0 if dx * zx > 0 else -1.0 if dx * zx < 0 else 0.0) + g
+            cz = b * (1.0 if dz * zz > 0 else -1.0 if dz * zz < 0 else 0.0) + g
+            return ((dx - zx * zx * cx * dx - zx * zz * cz * dz) / uy,
+                    (dz - zx * zz * cx * dx - zz * zz * cz * dz) / uy)
+
+        def trial(ux, uz):
+            zx, zz = rows[2], rows[3]
+            dx, dz = ux - rows[0], uz - rows[1]
+            du = (dx * dx + dz * dz) ** 0.5
+            if du > 0.0:
+                m = int(du / h - 1e-7) + 1
+                dx, dz = dx / m, dz / m
+                for _ in range(m):
+                    k1 = rate(zx, zz, dx, dz)
+                    k2 = rate(zx + 0.5 * k1[0], zz + 0.5 * k1[1], dx, dz)
+                    k3 = rate(zx + 0.5 * k2[0], zz + 0.5 * k2[1], dx, dz)
+                    k4 = rate(zx + k3[0], zz + k3[1], dx, dz)
+                    zx += (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]) / 6.0
+                    zz += (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]) / 6.0
+            return ka * ux + kh * zx, ka * uz + kh * zz, zx, zz
+
+        return trial
+
+
 def plan_law(law, n: int = 1):
     """The bidirectional law of one of ``n`` rubber bearings of a line whose (planar, 1D) law is ``law``:
     a :class:`~vbi_exudyn.hysteresis.Bilinear` (k0, My, b) -> :class:`~vbi_exudyn.hysteresis.biaxial.
-    CircularBilinear` (k0 / n, My / n, b). Other laws raise SpecError (no bidirectional form yet)."""
+    CircularBilinear` (k0 / n, My / n, b); a :class:`~vbi_exudyn.hysteresis.BoucWen` with n = 2 ->
+    :class:`BidirectionalBoucWen` (k0 / n, My / n, alpha, beta, gamma). Other laws raise SpecError."""
     from ...errors import SpecError
-    from ...hysteresis import Bilinear
+    from ...hysteresis import Bilinear, BoucWen
     from ...hysteresis.biaxial import CircularBilinear
 
-    if type(law) is not Bilinear:
-        raise SpecError("support.law", type(law).__name__,
-                        "a spatial rubber bearing needs the bilinear law (law='bilinear'); the bidirectional "
-                        "Bouc-Wen law (Park, Wen & Ang 1986) is not built yet")
-    return CircularBilinear(k0=law.k0 / n, My=law.My / n, b=law.b)
+    if type(law) is Bilinear:
+        return CircularBilinear(k0=law.k0 / n, My=law.My / n, b=law.b)
+    if type(law) is BoucWen and law.n == 2.0:
+        return BidirectionalBoucWen(k0=law.k0 / n, Fy=law.My / n, alpha=law.alpha, beta=law.beta, gamma=law.gamma,
+                                    substep=min(float(getattr(law, "substep", 0.05)), 0.05))
+    raise SpecError("support.law", law, "a spatial rubber bearing needs a bilinear law or a Bouc-Wen law with n = 2 "
+                    "(the bidirectional form of Park, Wen & Ang 1986)")
 
 
 def bearing_law(s, n: int = 1, *, dead_load: float = 0.0, k_stopper: float = 0.0) -> BearingLaw:

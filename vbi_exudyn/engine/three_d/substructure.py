@@ -151,9 +151,17 @@ def _circular_trial(law: hbx.CircularBilinear, rows):
 
     def trial(ax, az):
         rx, rz, _ = yield_circle(rows[2] + ke * (ax - rows[0]), rows[3] + ke * (az - rows[1]), R)
-        return kb * ax + rx, kb * az + rz
+        return kb * ax + rx, kb * az + rz, rx, rz
 
     return trial
+
+
+def _plan_trial(law, rows):
+    """Trial (u_x, u_z) -> (F_x, F_z, s_x, s_z) of a rubber bearing's plan law from its committed rows
+    [u_x, u_z, s_x, s_z] (s: the plastic-part force of the circular bilinear law, z of Bouc-Wen)."""
+    if isinstance(law, hbx.CircularBilinear):
+        return _circular_trial(law, rows)
+    return law.trial(rows)
 
 
 class _BiaxialHinge:
@@ -173,7 +181,7 @@ class _BiaxialHinge:
         sg = self.sign
 
         def force(mbs_, t, itemNumber, q, q_t):
-            mx, mz = trial(sg * q[ix], sg * q[iz])
+            mx, mz, _, _ = trial(sg * q[ix], sg * q[iz])
             # generalized forces are on the right-hand side: the hinge moment acts against theta
             f = [0.0] * n_coords
             f[ix], f[iz] = -sg * mx, -sg * mz
@@ -225,8 +233,8 @@ class BuiltSubstructure3D:
         # rubber bearings: committed CircularBilinear states (one per bearing) and the rows their user
         # functions read ([u_x, u_z, r_x, r_z] committed)
         self._hyst = [b for b in bearings if b.site.support.kind == "hysteretic"]
-        self.hyst_state = [hbx.biaxial_initial(b.site.support.plan_law, 1) for b in self._hyst]
         self._hyst_rows = hyst_rows if hyst_rows is not None else [[0.0] * 4 for _ in self._hyst]
+        self._hyst_trial = [_plan_trial(b.site.support.plan_law, r) for b, r in zip(self._hyst, self._hyst_rows)]
         self._hyst_bi = np.array([bearings.index(b) for b in self._hyst], dtype=int)
         self.piers = piers
         self.bearings = bearings
@@ -375,7 +383,7 @@ class BuiltSubstructure3D:
             if b.friction_index >= 0:
                 shear[i] = Vf[b.friction_index]
             if b.hyst_index >= 0:
-                f = hbx.biaxial_trial(self.hyst_state[b.hyst_index], d[i, [0, 2]].reshape(1, 2))[0][0]
+                f = self._hyst_trial[b.hyst_index](float(d[i, 0]), float(d[i, 2]))
                 for c, ax in ((0, 0), (1, 2)):  # a keyed (tied) direction keeps its multiplier
                     if not b.axes[ax]:
                         shear[i, c] = f[c]
@@ -426,10 +434,11 @@ class BuiltSubstructure3D:
                 self._slip[j][0], self._slip[j][1] = float(s[0]), float(s[1])
             self._max_slip = np.maximum(self._max_slip, np.hypot(*self.friction_state.slip.T))
         for j, b in enumerate(self._hyst):
-            st = hbx.biaxial_commit(self.hyst_state[j], d[self._hyst_bi[j], [0, 2]].reshape(1, 2))
-            self.hyst_state[j] = st
+            i = self._hyst_bi[j]
+            ux, uz = float(d[i, 0]), float(d[i, 2])
+            _, _, sx, sz = self._hyst_trial[j](ux, uz)  # commit: the accepted trial becomes the state
             row = self._hyst_rows[j]
-            row[0], row[1], row[2], row[3] = (float(v) for v in (*st.theta[0], *st.r[0]))
+            row[0], row[1], row[2], row[3] = ux, uz, sx, sz
         if self.piers:
             q = np.asarray(mbs.systemData.GetODE2Coordinates())
             for p in self.piers:
@@ -744,11 +753,12 @@ def _linear_stopper_uf(k, c, stops):
 
 
 def _rubber_uf(s: BearingLaw, rows, ky: float, cy: float, stops):
-    """LRB / HDR in plan: the coupled circular bilinear trial from the committed state (+ stoppers)."""
-    trial = _circular_trial(s.plan_law, rows)
+    """LRB / HDR in plan: the trial of the bearing's plan law (coupled circular bilinear or
+    bidirectional Bouc-Wen) from the committed state (+ stoppers)."""
+    trial = _plan_trial(s.plan_law, rows)
 
     def force(mbs, t, itemNumber, u, v, stiffness, damping, offset):
-        fx, fz = trial(u[0], u[2])
+        fx, fz, _, _ = trial(u[0], u[2])
         if stops is not None:
             sx, sz = stops(u[0], u[2])
             fx, fz = fx + sx, fz + sz

@@ -22,7 +22,15 @@ abutment) to the deck marker: an ``ObjectJointSpherical`` on the constrained
 axes, and an ``ObjectConnectorCartesianSpringDamper`` for elastic directions
 and for friction (a Python force user function: elastic-plastic return mapping
 on the circle |V| <= mu N, with mu N from the last converged step and the slip
-committed once per converged step).
+committed once per converged step). Rubber bearings (LRB / HDR) are the same
+connector with the plan law of :mod:`.bearing` in its user function (coupled
+circular bilinear, or bidirectional Bouc-Wen; trial from the committed state,
+committed once per converged step); a gap adds the stopper force
+(:func:`.bearing.stopper_force`) of each free axis with a clearance to the
+connector's force (linear, friction or rubber). A bearing past its seat
+(``seat_length`` in x, ``seat_width`` in z) stops the run after the step
+(:meth:`StepHooks.request_stop`, as the planar seat check). No uplift: the
+vertical direction is a constraint or a linear spring (bilateral).
 
 Channel and meta names follow the one result schema (:mod:`vbi_exudyn.schema`):
 the longitudinal-plane hinge (moment about z, the 2D hinge) is ``pier/<p>/hinge/*``,
@@ -458,7 +466,9 @@ class BuiltSubstructure3D:
     def energy_items(self) -> list:
         """Energy items of the piers and bearings (:mod:`vbi_exudyn.engine.energy`): base hinges
         (committed M dtheta; coupled hinges from their committed state), bearings (connector work
-        F du: elastomeric / spring directions, the vertical spring of a friction bearing), friction
+        F du: elastomeric / spring directions, rubber (LRB / HDR) bearings after their commit,
+        stoppers, the vertical spring of a friction bearing; a friction bearing's stoppers sit in
+        its friction term), friction
         (the x-z work of the friction connectors after the slip commit) and the rigid piers' GJ/H
         torsion springs (``strain_piers``). Flexible columns are ANCF elements (energy.py)."""
         from ..energy import connector_work, hinge_work, work

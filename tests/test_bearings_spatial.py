@@ -369,6 +369,21 @@ def test_unseating_stops_the_run_as_in_planar():
     assert abs(r3["bearing/A2L/ux_rel"][-1]) > 0.08
 
 
+def test_transverse_unseating_stops_the_run():
+    """Spatial only: the transverse seat (``seat_width``) of an elastomeric line, under the record as
+    the transverse component: the run stops at the first output step where |uz_rel| > seat_width,
+    with ``meta["stopped"] = "unseated"``."""
+    h = _record(4.0)
+    lines = (vx.elastomeric_bearing(kx=2.0e6, name="A1"), vx.elastomeric_bearing(kx=2.0e6, name="A2"))
+    res = vx.simulate(_scenario("spatial", lines, transverse=h, energy=False, spatial=({}, {"seat_width": 0.03})))
+    assert res.meta["stopped"] == "unseated" and not res.complete
+    uz = res["bearing/A2L/uz_rel"]
+    first = int(np.argmax(np.abs(uz) > 0.03))
+    assert first > 0 and res.meta["stopped_time"] == pytest.approx(res.time[first], abs=1e-12)
+    assert res.time[-1] == pytest.approx(res.time[first], abs=1e-12)
+    assert res.meta["bearings"]["A1L"]["unseated"] is False
+
+
 # ----------------------------------------------------------------------- bad input
 def test_spatial_rubber_bearing_bad_input_names_the_field():
     bw3 = _lrb("A1", law="bouc_wen", bouc_wen_n=3.0)  # Park, Wen & Ang's bidirectional form is n = 2

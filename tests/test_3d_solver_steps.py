@@ -96,7 +96,7 @@ def test_3d_solver_failure_names_time_reason_and_item():
     assert f["reason"] == "newton" and f["item"] and f"largest residual {f['residual_max']:.3g} at {f['item']}" in msg
     assert not f["item"].startswith(("node ", "coordinate ")), f["item"]  # a named item
     assert "results up to there" not in msg
-    from vbi_exudyn.engine.three_d.model import _row_labels
+    from vbi_exudyn.engine.run import row_labels as _row_labels
 
     labels = _row_labels(m)
     assert not [lb for lb in labels if lb.startswith(("node ", "coordinate ", "object ", "constraint "))], labels

@@ -93,7 +93,9 @@ def _viaduct_with_truck():
 
 def test_every_row_has_a_named_item_and_a_singular_row_maps_to_it():
     model = M.compile_scenario(_viaduct_with_truck())
-    labels = M._row_labels(model)
+    from vbi_exudyn.engine.run import row_labels
+
+    labels = row_labels(model)
     sd = model._mbs.systemData
     assert len(labels) == sd.ODE2Size() + sd.ODE1Size() + sd.AEsize()
     assert not [lb for lb in labels if lb.startswith(("coordinate ", "node ", "object "))], labels

@@ -75,7 +75,8 @@ def run_case(kind, duration):
     return {"model": kind, "build_s": t_build, "wall_s": m["wall_time_s"], "steps": m["steps"],
             "ms_per_step": 1e3 * m["wall_time_s"] / m["steps"], "newton_per_step": m["newton_iterations"] / m["steps"],
             "jacobians": m["jacobian_updates"], "python_share": m["python_callback_s"] / m["wall_time_s"],
-            "coords": m["n_coordinates"], "switches": m["contact_switches"]}
+            "coords": m["n_coordinates"], "switches": m["contact_switches"],
+            "slides": m["tyre_slide_events"], "by_hook": m.get("python_callback_s_by_hook", {})}
 
 
 def main(argv=None):
@@ -94,6 +95,10 @@ def main(argv=None):
     for r in best.values():
         print(f"{r['model']:<6} {r['coords']:>6} {r['steps']:>6} {r['build_s']:>9.2f} {r['wall_s']:>9.2f} {r['ms_per_step']:>8.3f} "
               f"{r['newton_per_step']:>11.2f} {r['jacobians']:>9d} {100 * r['python_share']:>6.1f}% {r['switches']:>8d}")
+    print("Python ms/step by hook (record = the recorder, part of post_step); tyre slide events (step repeats)")
+    for r in best.values():
+        print(f"{r['model']:<6} " + "  ".join(f"{k} {1e3 * v / r['steps']:.3f}" for k, v in r["by_hook"].items())
+              + f"  slides {r['slides']}")
     print(f"ratio 3D / 2D wall time per step: {best['3D']['ms_per_step'] / best['2D']['ms_per_step']:.2f}")
     print(f"(3D-ps: tyre slip committed per step instead of iterated: {best['3D-ps']['ms_per_step'] / best['2D']['ms_per_step']:.2f} x 2D)")
     return best

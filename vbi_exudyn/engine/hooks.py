@@ -43,6 +43,8 @@ class StepHooks:
     #: wall time [s] spent inside the hooks (Python callbacks), accumulated
     seconds: float = 0.0
     calls: int = 0
+    #: the same wall time per hook kind ('pre_step', 'post_newton', 'post_step')
+    seconds_by_kind: dict = field(default_factory=lambda: {"pre_step": 0.0, "post_newton": 0.0, "post_step": 0.0})
     _q: object = None
     _qp: object = None
     #: why and when a post_step hook asked the solver to stop (None: running)
@@ -70,13 +72,16 @@ class StepHooks:
         """Install one dispatcher per non-empty hook list on ``mbs``."""
         pre, newton, post = list(self.pre_step), list(self.post_newton), list(self.post_step)
         clock = time.perf_counter
+        by = self.seconds_by_kind
         if pre:
             def _pre(mbs_, t):
                 t0 = clock()
                 self._q = self._qp = None
                 for f in pre:
                     f(mbs_, t)
-                self.seconds += clock() - t0
+                dt = clock() - t0
+                self.seconds += dt
+                by["pre_step"] += dt
                 self.calls += 1
                 return True
             mbs.SetPreStepUserFunction(_pre)
@@ -89,7 +94,9 @@ class StepHooks:
                     e = f(mbs_, t)
                     if e and e > err:
                         err = e
-                self.seconds += clock() - t0
+                dt = clock() - t0
+                self.seconds += dt
+                by["post_newton"] += dt
                 self.calls += 1
                 return [err, -1.0]
             mbs.SetPostNewtonUserFunction(_newton)
@@ -100,7 +107,9 @@ class StepHooks:
                 for f in post:
                     f(mbs_, t)
                 self._q = self._qp = None
-                self.seconds += clock() - t0
+                dt = clock() - t0
+                self.seconds += dt
+                by["post_step"] += dt
                 self.calls += 1
                 return self.stop_reason is None  # False: Exudyn stops after this step
             mbs.SetPostStepUserFunction(_post)

@@ -285,13 +285,20 @@ def _spatial_contacts(rec, model) -> None:
     mbs, cs = model._mbs, model._contacts
     ltg = mbs.systemData.GetNodeLTGODE2
     veh_rows = [np.flatnonzero(cs.vehicle_index == iv) for iv in range(len(model._vehicles))]
-    body_z = [list(ltg(bv.body_node))[2] for bv in model._vehicles]
+    body_z = np.array([list(ltg(bv.body_node))[2] for bv in model._vehicles], dtype=int)
+    # the wheels of each vehicle as one padded index table (pad: an appended zero), summed in the
+    # wheels' order as dz[rows].sum(): the mean below is bit for bit np.mean's (sum / count)
+    width = max((len(r) for r in veh_rows), default=0)
+    pad = np.full((len(veh_rows), width), cs.n, dtype=int)
+    for iv, r in enumerate(veh_rows):
+        pad[iv, :len(r)] = r
+    count = np.array([len(r) for r in veh_rows], dtype=float)
 
     def contact_channels(q, v, a):
         N = np.where(cs.in_contact, cs.normal_forces(mbs), 0.0)
-        dz = cs.deck_point_z(mbs)
+        dz = np.append(cs.deck_point_z(mbs), 0.0)
         # body uz relative to the mean lateral displacement of the road under its wheels
-        uz_rel = np.array([q[bz] - dz[rows].mean() for bz, rows in zip(body_z, veh_rows)])
+        uz_rel = q[body_z] - dz[pad].sum(axis=1) / count
         return np.concatenate([N, (~cs.in_contact).astype(float), cs.slip[:, 1], cs.x, cs.contact_z(mbs), uz_rel])
 
     names = ([f"{nm}/contact_force" for nm in cs.names] + [f"{nm}/lift_off" for nm in cs.names]

@@ -145,7 +145,7 @@ def run(model, progress=None) -> Results:
         hooks.post_step.append(d.post_step)
     b.install_hooks(model, hooks)  # bearings, moving forces, tyre contacts
 
-    state = {"step": 0}
+    state = {"step": 0, "record_s": 0.0}
     need_v, need_a, need_ae = rec.needs("v"), rec.needs("a"), rec.needs("ae")
     has_computed = bool(rec._funcs)
     # output grid: every `every`-th step of the requested uniform steps (Exudyn's step is duration / n_steps);
@@ -163,7 +163,10 @@ def run(model, progress=None) -> Results:
             st["ae"] = sdata.GetAECoordinates()
         return st
 
+    clock = _time.perf_counter
+
     def record(mbs_, t):
+        t0 = clock()
         state["step"] += 1
 
         def emit(t_rec, states):  # recorded channels from the (interpolated) state; computed: this step's
@@ -171,6 +174,7 @@ def run(model, progress=None) -> Results:
 
         # the last step before a stop is always recorded
         grid.step(t, lambda: gather(mbs_), emit, stopping=hooks.stop_reason is not None)
+        state["record_s"] += clock() - t0
 
     energy = None
     if sc.outputs.energy:  # opt-in energy balance, after every committing hook
@@ -196,6 +200,8 @@ def run(model, progress=None) -> Results:
             "newton_iterations": int(solver.it.newtonStepsCount), "jacobian_updates": int(solver.it.newtonJacobiCount),
             "steps": int(state["step"]) - 1,
             "python_callback_s": float(hooks.seconds), "python_callbacks": int(hooks.calls),
+            "python_callback_s_by_hook": {**{k: float(v) for k, v in hooks.seconds_by_kind.items()},
+                                          "record": float(state["record_s"])},  # record: part of post_step
             "contact_switches": int(cs.switches) if cs else 0, "tyre_slide_events": int(cs.slide_events) if cs else 0,
             "ground_start_correction": ground_corrections}
     b.add_meta(model, t_arr, ch, units, meta)

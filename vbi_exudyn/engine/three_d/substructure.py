@@ -447,6 +447,7 @@ class BuiltSubstructure3D:
         out: Dict[str, float] = {}
         qs = np.asarray(mbs.systemData.GetODE2Coordinates())
         acs = None
+        latest = self.hinges.latest() if self.hinges is not None and self.piers else None  # once per step
         for p in self.piers:
             k = f"pier/{p.name}/top"
             if p.top_node >= 0:
@@ -460,7 +461,7 @@ class BuiltSubstructure3D:
             out[f"{k}/ux"], out[f"{k}/uy"], out[f"{k}/uz"] = float(u[0]), float(u[1]), float(u[2])
             out[f"{k}/ux_rel"], out[f"{k}/uz_rel"] = float(u[0] - ug[0]), float(u[2] - ug[2])
             out[f"{k}/ax"], out[f"{k}/az"] = float(acc[0]), float(acc[2])
-            for d, (th, m, tp, e) in self._hinge_now(p).items():
+            for d, (th, m, tp, e) in self._hinge_now(p, latest).items():
                 hk = f"pier/{p.name}/{d}"
                 out[f"{hk}/rotation"], out[f"{hk}/moment"] = th, m
                 out[f"{hk}/plastic_rotation"], out[f"{hk}/dissipated_energy"] = tp, e
@@ -476,7 +477,7 @@ class BuiltSubstructure3D:
                 out[f"{k}/unseated"] = float(self.unseated[i])
         return out
 
-    def _hinge_now(self, p: _Pier) -> Dict[str, Tuple[float, float, float, float]]:
+    def _hinge_now(self, p: _Pier, latest=None) -> Dict[str, Tuple[float, float, float, float]]:
         res = {}
         if p.biaxial is not None:
             r = p.biaxial._rec[-1]  # (4, 2); history() would copy all samples
@@ -486,7 +487,7 @@ class BuiltSubstructure3D:
         hs = self.hinges
         sg = np.array([p.hinge_sign, p.hinge_sign, p.hinge_sign, 1.0])  # energy has no sign
         for d, hn in p.hinge_names.items():
-            r = hs.latest()[:, hs.index(hn)] * sg
+            r = (hs.latest() if latest is None else latest)[:, hs.index(hn)] * sg
             res[d] = tuple(float(x) for x in r)
         return res
 

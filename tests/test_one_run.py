@@ -7,7 +7,7 @@ for both dimensions; planar-only methods refuse a spatial model naming the field
 deck-point weights against the shape functions' closed forms (Hermite: unit weight on the node's u
 at a node; linear ANCFBeam: 1/2-1/2 at mid-element, torsion = (r_y,z - r_z,y)/2); the Python time per
 hook kind adds up to the total. The numbers of both dimensions are pinned by
-tests/test_planar_regression.py and tests/test_spatial_regression.py.
+tests/test_regression.py (planar and spatial fixtures).
 """
 import dataclasses
 

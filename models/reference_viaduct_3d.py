@@ -29,6 +29,7 @@ The piers are the spatial substructure's flexible ANCF columns (``PierSpec(kind=
 """
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import math
 import os
@@ -105,6 +106,83 @@ def natural_frequencies(n: int = 8, **kw):
     sc = vx.Scenario(deck=deck(**kw), duration=0.01, dt=0.005, name="modes_3d")
     m = vx.compile_scenario(sc).modes(n)
     return list(zip(m.frequencies, m.kinds))
+
+
+# --------------------------------------------------------------------- the designed viaduct, spatial
+#: lanes of the spatial designed viaduct: ``2`` = the two 3.5 m lanes of :func:`deck` (L1 towards +x at
+#: z = -1.75 m, L2 towards -x at +1.75 m, the planar study's ``models/traffic.py`` LANES); ``4`` = four
+#: 2.625 m queue lanes across the 10.5 m carriageway (L1, L2 towards +x at z = -3.94, -1.31 m; L3, L4
+#: towards -x at +1.31, +3.94 m; the planar LANES_4 of the mass sweep). The 4-lane packing is a
+#: representative congested queue four abreast (trucks 2.5 m wide fit), not a marked lane layout.
+JRA_LANES = {2: (("L1", -1.75, 3.5), ("L2", 1.75, 3.5)),
+             4: (("L1", -3.9375, 2.625), ("L2", -1.3125, 2.625), ("L3", 1.3125, 2.625), ("L4", 3.9375, 2.625))}
+
+
+def jra_spatial_pier(planar: vx.PierSpec) -> vx.PierSpec:
+    """A designed pier of :func:`vbi_exudyn.reference_bridge.jra_pier` with its spatial fields: the
+    circular column has the same section about both axes, so the transverse hinge is the
+    longitudinal law (``hinge_transverse = hinge``, two uncoupled laws; the coupled
+    ``CircularBilinear`` would need a bilinear law) and ``EI_transverse = EI``; torsion
+    ``GJ = G J`` with G = E_c / 2.4 and J = pi D^4 / 32 halved for cracking (as :func:`pier`); the
+    cap's rotary inertia of the 10 x 2.5 x 2 m block of :data:`TRANSVERSE`. D is recovered from the
+    pier's mass per length (RC density of the design)."""
+    from vbi_exudyn.reference_bridge import JRA_PIER
+
+    rho = JRA_PIER["density"]
+    D = math.sqrt(4.0 * planar.mass_per_length / (rho * math.pi))
+    G = planar.EA / (math.pi * D ** 2 / 4.0) / 2.4
+    J = 0.5 * math.pi * D ** 4 / 32.0
+    a, b, c = TRANSVERSE["cap_block"]
+    mc = planar.cap_mass
+    return dataclasses.replace(planar, hinge_transverse=planar.hinge, EI_transverse=planar.EI, GJ=G * J,
+                               cap_inertia=(mc * (a**2 + c**2) / 12, mc * (a**2 + b**2) / 12, mc * (b**2 + c**2) / 12),
+                               torsional_inertia_per_length=rho * math.pi * D ** 4 / 32.0)
+
+
+def jra_deck(layout: str = "jra_fixed_movable", *, elements_per_span: int = 10, pier_elements: int = 4,
+             lanes: int = 2, mu=None, hinge_law: str = "takeda") -> vx.DeckSpec:
+    """The designed ``'jra_fixed_movable'`` viaduct of :mod:`vbi_exudyn.reference_bridge` as a spatial
+    model: the same deck (m, EI, EA, 2 % deck damping), the same designed piers (Takeda hinges with
+    their JRA capacities, :func:`jra_spatial_pier`) and bearings (fixed on P1, steel movable with
+    Coulomb friction mu = 0.10 elsewhere, 0.85 m abutment seats), plus the transverse values of
+    :data:`TRANSVERSE` (I_lateral, J, torsional inertia, width, two bearings per line at z = +-2.5 m;
+    representative values chosen here, module docstring). Movable bearings are guided (free in x,
+    held in z), the usual pre-1995 Japanese layout with transverse stoppers / shear keys.
+
+    Differences from the planar model, all because the spatial model does not build them yet
+    (``vbi_exudyn.engine.three_d``; each would be a SpecError): no movement limit / longitudinal
+    stopper on the movable bearings (planar: 0.30 m); no Rayleigh ``DampingSpec`` (use the members'
+    stiffness-proportional damping: the deck's 2 % at its first vertical frequency and the piers'
+    2 % at their cantilever frequencies, which leaves far less than 2 % at the sliding T1); a
+    straight (not cambered) deck. ``lanes``: 2 or 4 (:data:`JRA_LANES`). ``mu``: the movable
+    bearings' friction (default the JRA design value).
+    """
+    from vbi_exudyn import reference_bridge as RB
+
+    if layout != "jra_fixed_movable":
+        raise vx.SpecError("layout", layout, "only 'jra_fixed_movable' has a spatial version (rubber bearings are "
+                           "planar only so far)")
+    if lanes not in JRA_LANES:
+        raise vx.SpecError("lanes", lanes, f"must be one of {tuple(JRA_LANES)}")
+    planar = RB.viaduct(layout, elements_per_span=elements_per_span, pier_elements=pier_elements,
+                        hinge_law=hinge_law, mu=RB.MU_MOVABLE if mu is None else mu)
+    e = TRANSVERSE["bearing_z"]
+    sup = []
+    for s in planar.supports:
+        kw = dict(bearing_offsets=(-e, e))
+        if s.pier is not None:
+            kw["pier"] = jra_spatial_pier(s.pier)
+        if s.kind == "friction":
+            kw.update(gap=None, k_stopper=None, transverse="fixed")
+        sup.append(dataclasses.replace(s, **kw))
+    t = TRANSVERSE
+    m = planar.mass_per_length
+    E = RB.JRA_DECK["E"]
+    return vx.DeckSpec(space="spatial", spans=planar.spans, EI=planar.EI, EA=planar.EA, mass_per_length=m,
+                       EI_lateral=E * t["I_lateral"], GJ=t["G"] * t["J"], torsional_inertia=m * t["width"] ** 2 / 12.0,
+                       width=t["width"], damping_ratio=planar.damping_ratio, elements_per_span=elements_per_span,
+                       lanes=tuple(vx.Lane(name=n, offset_z=z, width=w) for n, z, w in JRA_LANES[lanes]),
+                       supports=tuple(sup), camber="none", name=f"viaduct_{layout}_spatial")
 
 
 # --------------------------------------------------------------------- model-script interface

@@ -14,6 +14,18 @@ Writes ``DIR/report.md`` (+ PNG figures), ``DIR/table.csv`` (one row per run), `
 ``DIR/runs/`` (``--resume`` reuses them). Prints the wall time and the runs per minute, and the
 extrapolation to 40 records × 6 cases × 3 seeds.
 
+Spatial (issue 16 item 7): ``--space spatial`` runs the same case families on the spatial designed
+viaduct (``models/reference_viaduct_3d.py`` ``jra_deck``; vehicles in their eccentric lanes with
+lateral tyre stiffness and damping) under three components: each record's two horizontals
+(component a along the deck at ``--incidence-deg`` 0, b across) and its recorded vertical where
+there is one (one motion per record, ``ffNN``; a suite with one horizontal per record applies it
+along the incidence angle, nothing is synthesised). With ``--compare-planar 1`` (default) it also
+runs the planar model under each record's component a and vertical with the same member damping
+(``rayleigh=False``), and the report compares the planar and spatial ratios for the same records::
+
+    python models/studies/seismic_traffic_v2.py --space spatial --out docs/studies/traffic_v2_spatial_small \
+        --quick --limit 2
+
 Traffic seeds: every traffic case runs ``--seeds`` seeds per record (default 3); the bridge alone
 and the 0 % sweep level have no traffic and run once. Why 3: the seed rearranges the mix and gaps
 of the queue (73-103 t of parked traffic over the seeds), and a record's mean log ratio carries
@@ -45,18 +57,28 @@ from vbi_exudyn.seismic_traffic import comparison, energy, families as F, intens
 PARAMETERS = {"suite": "p695_far_field", "limit": 0, "families": "bridge_alone,added_mass,parked,sweep_parked,"
               "sweep_added_mass,moving_held", "fractions": "0,0.05,0.1,0.2,0.3", "seeds": 3, "levels": "1",
               "ida_families": "bridge_alone,parked", "duration": 20.0, "dt": 2.0e-3, "elements_per_span": 6,
-              "layout": "jra_fixed_movable", "lanes": 2, "max_per_lane": 0, "vertical": True}
+              "layout": "jra_fixed_movable", "lanes": 2, "max_per_lane": 0, "vertical": True,
+              "space": "planar", "incidence_deg": 0.0, "compare_planar": True}
 QUICK = {"suite": "quick", "duration": 4.0, "elements_per_span": 4, "max_per_lane": 2, "seeds": 1,
          "families": "bridge_alone,added_mass,parked,sweep_parked,moving_held", "fractions": "0,0.1"}
-HISTORY_CHANNELS = ("pier/*/top/ux_rel", "pier/*/hinge/rotation", "pier/*/hinge/moment", "bearing/*/ux_rel")
+HISTORY_CHANNELS = ("pier/*/top/ux_rel", "pier/*/hinge/rotation", "pier/*/hinge/moment", "bearing/*/ux_rel",
+                    "pier/*/top/uz_rel", "pier/*/hinge_transverse/moment", "deck/*/torsion")
 #: target of the benchmark's extrapolation (issue 16)
 FULL = {"records": 40, "cases": 6, "seeds": 3}
+#: target of the spatial study (issue 16 item 7: at least 10 records)
+FULL_SPATIAL = {"records": 10, "cases": 6, "seeds": 3}
 
 
-def config(p) -> F.StudyConfig:
+def config(p, space=None) -> F.StudyConfig:
+    """The StudyConfig of the study's parameters; ``space``: that of one job (default the study's).
+    A planar job of a spatial study is the comparator: the planar model with the spatial model's
+    member damping (``rayleigh=False``)."""
+    sp = space or p["space"]
     return F.StudyConfig(layout=p["layout"], elements_per_span=int(p["elements_per_span"]),
                          duration=float(p["duration"]), dt=float(p["dt"]), lanes=int(p["lanes"]),
-                         max_per_lane=int(p["max_per_lane"]) or None, vertical=bool(p["vertical"]))
+                         max_per_lane=int(p["max_per_lane"]) or None, vertical=bool(p["vertical"]), space=sp,
+                         incidence_deg=float(p["incidence_deg"]) if sp == "spatial" else 0.0,
+                         rayleigh=not (p["space"] == "spatial" and sp == "planar"))
 
 
 def _floats(s):
@@ -74,18 +96,34 @@ def jobs_of(p, recs):
     levels = _floats(p["levels"])
     main = 1.0 if 1.0 in levels else levels[0]
     ida = [c for c in case_list(p) if c in str(p["ida_families"]).split(",")]
+    spaces = [p["space"]] + (["planar"] if p["space"] == "spatial" and _bool(p["compare_planar"]) else [])
     out = []
-    for sr in recs:
-        for lvl in levels:
-            for case in (case_list(p) if lvl == main else ida):
-                has_traffic = bool(F.case_traffic(case, config(p), 1)) if case.startswith("sweep_") else case != "bridge_alone"
-                for seed in (range(1, int(p["seeds"]) + 1) if has_traffic else (1,)):
-                    out.append({"motion": sr, "level": lvl, "case": case, "seed": seed})
+    for space in spaces:
+        for sr in recs:
+            m = sr if space == p["space"] else planar_motion(sr)
+            for lvl in levels:
+                for case in (case_list(p) if lvl == main else ida):
+                    has_traffic = bool(F.case_traffic(case, config(p), 1)) if case.startswith("sweep_") else case != "bridge_alone"
+                    for seed in (range(1, int(p["seeds"]) + 1) if has_traffic else (1,)):
+                        out.append({"motion": m, "level": lvl, "case": case, "seed": seed, "space": space})
     return out
 
 
+def _bool(v) -> bool:
+    return v if isinstance(v, bool) else str(v).strip().lower() not in ("0", "false", "no", "")
+
+
+def planar_motion(sr):
+    """The planar motion of a spatial record: its first horizontal (longitudinal) and vertical, named
+    as the planar study names it (``ffNNa``)."""
+    import dataclasses
+
+    return dataclasses.replace(sr, name=sr.planar_name, transverse=None)
+
+
 def _stem(j):
-    return f"{j['motion'].name}@x{j['level']:g}__{j['case']}__s{j['seed']}"
+    pre = "planar__" if j.get("space", "planar") == "planar" and j.get("_study_space") == "spatial" else ""
+    return f"{pre}{j['motion'].name}@x{j['level']:g}__{j['case']}__s{j['seed']}"
 
 
 def _init_worker():
@@ -100,8 +138,10 @@ def run_one(args):
     if p.get("_resume") and js.is_file():
         return dict(json.loads(js.read_text()), resumed=True)
     sr = job["motion"].scaled(job["level"]) if job["level"] != 1.0 else job["motion"]
-    sc = F.build(job["case"], record=sr.horizontal, vertical=sr.vertical, cfg=config(p), seed=job["seed"],
-                 name=_stem(job))
+    space = job.get("space", p["space"])
+    cfg = config(p, space)
+    sc = F.build(job["case"], record=sr.horizontal, vertical=sr.vertical, cfg=cfg, seed=job["seed"],
+                 name=_stem(job), **({"transverse": sr.transverse} if space == "spatial" else {}))
     t0 = time.perf_counter()
     try:
         res = vx.simulate(sc)
@@ -121,7 +161,9 @@ def run_one(args):
     m.update(record=f"{sr.name}@x{job['level']:g}", motion=sr.name, level=job["level"], case=job["case"],
              family=fam.name if not fam.sweep else job["case"], sweep_fraction=frac, traffic_seed=job["seed"],
              sa_t1_g=sr.sa_t1_g, vertical=sr.vertical is not None, wall_time_s=wall,
-             traffic_mass_t=F.traffic_mass(F.case_traffic(job["case"], config(p), job["seed"])) / 1e3)
+             traffic_mass_t=F.traffic_mass(F.case_traffic(job["case"], cfg, job["seed"])) / 1e3,
+             space=space, transverse=getattr(sr, "transverse", None) is not None,
+             incidence_deg=cfg.incidence_deg)
     run_dir.mkdir(parents=True, exist_ok=True)
     if res is not None and keep_history:
         every = max(1, int(round(0.01 / sc.dt)))
@@ -144,8 +186,10 @@ def run_study(out_dir, *, workers=None, resume=False, quick=False, **overrides):
     for k, v in overrides.items():
         if k not in PARAMETERS:
             raise SpecError("study parameter", k, f"unknown; valid: {', '.join(PARAMETERS)}")
-        p[k] = type(PARAMETERS[k])(v)
+        p[k] = _bool(v) if isinstance(PARAMETERS[k], bool) else type(PARAMETERS[k])(v)
     p["_resume"] = resume
+    for k in ("vertical", "compare_planar"):
+        p[k] = _bool(p[k])
     p["_command"] = (f"python models/studies/seismic_traffic_v2.py --out {Path(out_dir).as_posix()} "
                      + " ".join(f"--{k.replace('_', '-')} {v}" for k, v in p.items()
                                 if k in PARAMETERS and v != PARAMETERS[k])
@@ -156,9 +200,12 @@ def run_study(out_dir, *, workers=None, resume=False, quick=False, **overrides):
     cases = case_list(p)
     for c in cases:  # every case is checked (and a pending one raises) before any run starts
         F.build(c, record=None, cfg=cfg)
-    recs = I.suite(p["suite"], limit=int(p["limit"]) or None, vertical=bool(p["vertical"]), layout=p["layout"])
+    recs = I.suite(p["suite"], limit=int(p["limit"]) or None, vertical=bool(p["vertical"]), layout=p["layout"],
+                   space=p["space"])
     jobs = jobs_of(p, recs)
-    first = {sr.name for sr in recs[:2]}
+    for j in jobs:
+        j["_study_space"] = p["space"]
+    first = {sr.name for sr in recs[:2]} | {sr.planar_name for sr in recs[:2]}
     args = [(j, p, str(out), j["motion"].name in first and j["level"] == 1.0) for j in jobs]
     t0 = time.perf_counter()
     rows = []
@@ -179,9 +226,13 @@ def run_study(out_dir, *, workers=None, resume=False, quick=False, **overrides):
             rows.append(m)
             show(m)
     wall = time.perf_counter() - t0
-    df = comparison.with_ratios(pd.DataFrame(rows))
+    df = pd.DataFrame(rows)
+    if "space" in df and df["space"].nunique() > 1:  # ratios within each dimension (the same record's bridge alone)
+        df = pd.concat([comparison.with_ratios(g) for _, g in df.groupby("space", sort=False)], ignore_index=True)
+    else:
+        df = comparison.with_ratios(df)
     df.to_csv(out / "table.csv", index=False)
-    bench = benchmark(df, wall, workers or 1, len(cases))
+    bench = benchmark(df, wall, workers or 1, len(cases), space=p["space"])
     bj = out / "benchmark.json"
     if bench["resumed"] == len(df) and bj.is_file():  # a pure report regeneration keeps the measured benchmark
         bench = dict(json.loads(bj.read_text()), throughput_from="the invocation that ran the runs (benchmark.json)",
@@ -194,8 +245,23 @@ def run_study(out_dir, *, workers=None, resume=False, quick=False, **overrides):
     return df, bench
 
 
-def benchmark(df, wall: float, workers: int, n_cases: int) -> dict:
-    """Wall time, runs per minute and the extrapolation to :data:`FULL` (same mean run time)."""
+def benchmark(df, wall: float, workers: int, n_cases: int, space: str = "planar") -> dict:
+    """Wall time, runs per minute and the extrapolation to :data:`FULL` (same mean run time); for a
+    spatial study also the spatial runs' own mean and per-case times and the extrapolation to
+    :data:`FULL_SPATIAL` (the planar comparator runs are not in that mean)."""
+    b = _benchmark(df, wall, workers, FULL)
+    if space == "spatial" and "space" in df:
+        sp = df[df["space"] == "spatial"]
+        rt = sp["wall_time_s"].astype(float)
+        n_full = FULL_SPATIAL["records"] * (1 + (FULL_SPATIAL["cases"] - 1) * FULL_SPATIAL["seeds"])
+        b.update(spatial_runs=int(len(sp)), spatial_mean_run_time_s=float(rt.mean()),
+                 spatial_per_case_s=sp.groupby("case")["wall_time_s"].mean().to_dict(),
+                 planar_mean_run_time_s=float(df[df["space"] == "planar"]["wall_time_s"].astype(float).mean()),
+                 spatial_full_runs=n_full, spatial_full_estimate_h=n_full * float(rt.mean()) / max(workers, 1) / 3600.0)
+    return b
+
+
+def _benchmark(df, wall: float, workers: int, full: dict) -> dict:
     n = len(df)
     rt = df["wall_time_s"].astype(float)
     per_case = df.groupby("case")["wall_time_s"].mean().to_dict()
@@ -210,7 +276,7 @@ def benchmark(df, wall: float, workers: int, n_cases: int) -> dict:
     if resumed:  # runs read back: the invocation's wall time says nothing; use the runs' own times
         b["runs_per_minute"] = 60.0 * n * workers / b["sum_run_time_s"] if b["sum_run_time_s"] > 0 else float("nan")
         b["throughput_from"] = f"the stored run times ({resumed} of {n} runs resumed), sum / workers"
-    n_full = FULL["records"] * (1 + (FULL["cases"] - 1) * FULL["seeds"])  # bridge alone once per record
+    n_full = full["records"] * (1 + (full["cases"] - 1) * full["seeds"])  # bridge alone once per record
     # the throughput of this run, applied to the full grid (its cases' mean run time)
     b["full_runs"] = n_full
     b["full_estimate_h"] = n_full * b["mean_run_time_s"] / max(workers, 1) / 3600.0
@@ -225,7 +291,7 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=None)
     ap.add_argument("--records", default=None, help="directory of the shared real records (for recorded verticals)")
     for k in ("suite", "limit", "families", "fractions", "seeds", "levels", "ida_families", "duration", "dt",
-              "elements_per_span", "layout", "max_per_lane"):
+              "elements_per_span", "layout", "max_per_lane", "space", "incidence_deg", "compare_planar"):
         ap.add_argument(f"--{k.replace('_', '-')}", dest=k, default=None)
     a = ap.parse_args(argv)
     if a.records is not None:
@@ -251,6 +317,11 @@ def main(argv=None) -> int:
           f"{b['runs_per_minute']:.2f} runs/min; the full study ({FULL['records']} records x {FULL['cases']} cases x "
           f"{FULL['seeds']} seeds = {b['full_runs']} runs at this mean run time {b['mean_run_time_s']:.1f} s) "
           f"would take about {b['full_estimate_h']:.1f} h")
+    if "spatial_full_estimate_h" in b:
+        print(f"spatial runs: mean {b['spatial_mean_run_time_s']:.1f} s per run (planar comparator "
+              f"{b['planar_mean_run_time_s']:.1f} s); {FULL_SPATIAL['records']} records x {FULL_SPATIAL['cases']} cases x "
+              f"{FULL_SPATIAL['seeds']} seeds = {b['spatial_full_runs']} spatial runs at this window and mesh would take "
+              f"about {b['spatial_full_estimate_h']:.1f} h with {b['workers']} worker(s)")
     print(f"wrote {Path(a.out) / 'report.md'}")
     return 0
 

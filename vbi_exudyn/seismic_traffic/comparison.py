@@ -11,6 +11,15 @@ BRIDGE_METRICS = ("pier_top_ux_rel_max", "pier_top_ax_max", "hinge_rotation_max"
 PIER_METRIC_PREFIXES = ("pier_top_ux_", "pier_top_ax_", "drift_", "displacement_ductility_", "residual_drift_",
                         "base_shear_", "ductility_", "residual_rotation_")
 BEARING_METRIC_PREFIXES = ("bearing_ux_", "bearing_force_", "bearing_energy_")
+#: spatial per-component metrics (issue 16 item 7; absent in planar runs): the transverse plane of each
+#: pier (``*_z_<p>``: ``drift_z_`` and ``displacement_ductility_z_`` etc. also match the planar prefixes),
+#: bearings in z, the deck's torsion and transverse acceleration; see :func:`spatial_component_metrics`
+SPATIAL_METRIC_PREFIXES = ("pier_top_uz_", "pier_top_az_", "bearing_uz_")
+SPATIAL_BRIDGE_METRICS = ("deck_torsion_max", "deck_az_max", "deck_uz_rel_max")
+#: vehicle safety columns of a spatial run (``safety_*`` of :func:`vbi_exudyn.vehicle_safety.safety_summary`)
+SPATIAL_VEHICLE_METRICS = ("safety_max_roll", "safety_max_lateral_slip", "safety_max_wheel_liftoff",
+                           "safety_max_line_liftoff", "safety_max_unloading_ratio", "safety_n_overturned",
+                           "vehicle_lateral_drift_max")
 #: |bearing energy| <= this × max|force| × max|displacement| is round-off of an elastic bearing: 0
 ENERGY_ROUNDOFF = 1e-9
 VEHICLE_METRICS = ("vehicle_ay_max", "vehicle_ax_max", "min_wheel_load_ratio", "lift_off_time_max", "n_vehicles",
@@ -94,14 +103,98 @@ def component_metrics(res, pier_heights=None) -> dict:
     return m
 
 
+def spatial_component_metrics(res, pier_heights=None) -> dict:
+    """The transverse-plane counterparts of :func:`component_metrics` (spatial runs; {} for planar).
+
+    Per pier ``<p>``: ``pier_top_uz_<p>`` = max |``top/uz_rel``| [m], ``pier_top_az_<p>`` = max
+    |``top/az``| [m/s²]; from ``meta["piers"][p]["transverse"]`` (piers with a capacity)
+    ``drift_z_<p>``, ``displacement_ductility_z_<p>``, ``residual_drift_z_<p>``; from
+    ``meta["hinges"][p]["transverse"]`` ``ductility_z_<p>`` and ``residual_rotation_z_<p>``;
+    ``base_shear_z_<p>`` = max |``hinge_transverse/moment``| / H (the same estimate as the
+    longitudinal one). Per bearing ``<b>``: ``bearing_uz_<b>`` = max |``uz_rel``| [m],
+    ``bearing_force_z_<b>`` = max |``shear_force_z``| [N]; per support line of two bearings the
+    planar names ``bearing_ux_<line>`` (larger of the two), ``bearing_force_<line>`` (max |F_L + F_R|)
+    and ``bearing_energy_<line>`` (sum); the z values are each left out below :data:`HELD_ROUNDOFF`
+    (a bearing held in z moves by round-off; the guided friction bearings' ``shear_force_z``
+    channel reads ~1e-7 N although the guide holds them, measured: their transverse reaction is not
+    in that channel, so only the fixed line's z force is reported)."""
+    m = {}
+    heights = _heights(res, pier_heights)
+    pc = res.meta.get("piers", {}) or {}
+    hg = res.meta.get("hinges", {}) or {}
+    for p in sorted({n.split("/")[1] for n in res.names("pier/*/top/uz_rel")}):
+        m[f"pier_top_uz_{p}"] = float(np.max(np.abs(res[f"pier/{p}/top/uz_rel"])))
+        if f"pier/{p}/top/az" in res:
+            m[f"pier_top_az_{p}"] = float(np.max(np.abs(res[f"pier/{p}/top/az"])))
+        tr = (pc.get(p) or {}).get("transverse")
+        if tr:
+            m[f"drift_z_{p}"] = float(tr["drift_max"])
+            m[f"displacement_ductility_z_{p}"] = float(tr["displacement_ductility"])
+            m[f"residual_drift_z_{p}"] = abs(float(tr["residual_drift"]))
+        ht = (hg.get(p) or {}).get("transverse")
+        if ht:
+            m[f"ductility_z_{p}"] = float(ht["ductility"])
+            rr, ty = abs(float(ht["residual_rotation"])), ht.get("yield_rotation")
+            m[f"residual_rotation_z_{p}"] = 0.0 if ty and rr <= ENERGY_ROUNDOFF * float(ty) else rr
+        H = heights.get(p)
+        if H and f"pier/{p}/hinge_transverse/moment" in res:
+            m[f"base_shear_z_{p}"] = float(np.max(np.abs(res[f"pier/{p}/hinge_transverse/moment"]))) / H
+    for b in sorted({n.split("/")[1] for n in res.names("bearing/*/uz_rel")}):
+        # a bearing held in z moves by round-off (~1e-16 m): left out, its ratios would be noise
+        u = float(np.max(np.abs(res[f"bearing/{b}/uz_rel"])))
+        if u > HELD_ROUNDOFF[0]:
+            m[f"bearing_uz_{b}"] = u
+        if f"bearing/{b}/shear_force_z" in res:
+            f = float(np.max(np.abs(res[f"bearing/{b}/shear_force_z"])))
+            if f > HELD_ROUNDOFF[1]:
+                m[f"bearing_force_z_{b}"] = f
+    # support lines of two bearings (<line>L / <line>R): the line's x values under the planar names
+    # (bearing_ux_<line> = the larger of the two, bearing_force_<line> = max |F_L + F_R|, energy = sum),
+    # so the planar and spatial tables compare line by line
+    names = {n.split("/")[1] for n in res.names("bearing/*/ux_rel")}
+    for line in sorted({b[:-1] for b in names if b[-1] in "LR" and {b[:-1] + "L", b[:-1] + "R"} <= names}):
+        L, R = f"bearing/{line}L", f"bearing/{line}R"
+        u = float(max(np.max(np.abs(res[L + "/ux_rel"])), np.max(np.abs(res[R + "/ux_rel"]))))
+        m[f"bearing_ux_{line}"] = u
+        f = np.inf
+        if f"{L}/shear_force" in res and f"{R}/shear_force" in res:
+            f = m[f"bearing_force_{line}"] = float(np.max(np.abs(res[f"{L}/shear_force"] + res[f"{R}/shear_force"])))
+        es = [res[f"{x}/dissipated_energy"] for x in (L, R) if f"{x}/dissipated_energy" in res]
+        if len(es) == 2 and len(es[0]) and len(es[1]):
+            e = float(es[0][-1] + es[1][-1])
+            m[f"bearing_energy_{line}"] = 0.0 if abs(e) <= ENERGY_ROUNDOFF * u * f else e
+    if res.names("deck/*/torsion"):
+        m["deck_torsion_max"] = _absmax(res, "deck/*/torsion")
+        m["deck_az_max"] = _absmax(res, "deck/*/az")
+        m["deck_uz_rel_max"] = _absmax(res, "deck/*/uz_rel")
+    return m
+
+
+def lateral_drift(res) -> float:
+    """Largest lateral drift of a vehicle in its lane [m]: max over vehicles and time of
+    |``vehicle/<v>/body/uz_rel``(t) - its value at t = 0| (the body's centre of mass relative to the
+    road under its wheels: tyre deflection, tyre sliding and the roll sway at the CoG height);
+    NaN without such channels (planar). The tyre-level sliding alone is ``safety_max_lateral_slip``.
+    Compare with the lane margin (lane width - vehicle width) / 2 (0.5 m for a 2.5 m truck in a
+    3.5 m lane)."""
+    names = res.names("vehicle/*/body/uz_rel")
+    if not names:
+        return float("nan")
+    return float(max(np.max(np.abs(res[n] - res[n][0])) for n in names))
+
+
+#: below these a transverse bearing displacement [m] / force [N] is round-off of a held bearing (left out)
+HELD_ROUNDOFF = (1e-9, 1.0)
+
+
 def ratio_metrics(columns) -> list:
     """The metric columns that get a ratio to the bridge alone: :data:`BRIDGE_METRICS`, then the
     per-component ones of :func:`component_metrics` present in ``columns`` (sorted)."""
     cols = [c for c in columns if isinstance(c, str) and not c.endswith("/alone")]
     comp = sorted(c for c in cols if c not in BRIDGE_METRICS
-                  and c.startswith(PIER_METRIC_PREFIXES + BEARING_METRIC_PREFIXES)
+                  and c.startswith(PIER_METRIC_PREFIXES + BEARING_METRIC_PREFIXES + SPATIAL_METRIC_PREFIXES)
                   and not c.startswith("bearing_ux_rel") and not c.endswith("_max"))
-    return [k for k in BRIDGE_METRICS if k in cols] + comp
+    return [k for k in BRIDGE_METRICS + SPATIAL_BRIDGE_METRICS if k in cols] + comp
 
 
 def metrics(res, *, failed: bool = False) -> dict:
@@ -135,6 +228,7 @@ def metrics(res, *, failed: bool = False) -> dict:
     m["deck_ax_max"] = _absmax(res, "deck/*/ax")
     m["deck_ay_max"] = _absmax(res, "deck/*/ay")
     m.update(component_metrics(res))
+    m.update(spatial_component_metrics(res))
     m["unseated"] = ",".join(res.meta.get("unseated_bearings", []))
     veh = sorted({n.split("/")[1] for n in res.names("vehicle/*/body/ay")})
     m["n_vehicles"] = len(veh)
@@ -157,6 +251,8 @@ def metrics(res, *, failed: bool = False) -> dict:
         m.update({f"safety_{k}": v for k, v in safety_summary(vehicle_safety(res)).items()})
         # ISO 2631-1 point vibration total value of the body centre (seat transfer not modelled)
         m["comfort_a_v_max"] = float(max(comfort(res, vehicle=v).a_v for v in veh)) if res.time[-1] > 1.0 else np.nan
+        if res.names("vehicle/*/body/uz_rel"):
+            m["vehicle_lateral_drift_max"] = lateral_drift(res)
     else:
         for k in ("vehicle_ay_max", "vehicle_ax_max", "min_wheel_load_ratio", "lift_off_time_max",
                   "safety_max_unloading_ratio", "safety_max_line_liftoff", "comfort_a_v_max"):

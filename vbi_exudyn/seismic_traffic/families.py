@@ -37,9 +37,24 @@ Rayleigh damping relative to the ground at the sliding T1 and the first deck-ver
     checked; building their scenario raises :class:`PendingModelError` naming the missing
     rolling-tyre model of issue 13, never a silent fallback to the held spring.
 
-Limits: 2D model (all lanes on one girder line, no eccentricity); longitudinal ground motion,
+Limits (planar): all lanes on one girder line, no eccentricity; longitudinal ground motion,
 plus the vertical one when the record has a real vertical component; the parked vehicles'
 longitudinal coupling is the locked-wheel spring-slider.
+
+Spatial (``StudyConfig(space='spatial')``, issue 16 item 7): the same families, the same
+vehicles (kinds, positions, masses: :func:`case_traffic` is shared) and the same pending moving
+cases, on the spatial designed viaduct (``models/reference_viaduct_3d.py``
+:func:`jra_deck`) with each vehicle in its own eccentric lane (:func:`spatial_placements`: the
+planar lane's name, its z offset on the deck; the vehicle's spatial fields from
+``models/vehicle_library_3d.py``, lateral tyre stiffness and 1 % lateral tyre damping) and
+three ground components (longitudinal, transverse at ``incidence_deg``, vertical where recorded).
+What differs, because the spatial engine does not build it yet (each a SpecError there, never
+ignored): ``added_mass`` is the traffic's mass **smeared per lane** along the deck
+(:func:`smeared_added_mass`: mass per length plus the lanes' m z² torsional inertia; EN 1998-2
+§4.1.2 gives the seismic traffic mass as a distributed load, so the planar point masses at the
+axles and this smeared mass are the same total, not the same distribution); no Rayleigh
+``DampingSpec`` (member stiffness-proportional damping only); no movement limit on the movable
+bearings; a straight deck (no dead-load camber).
 """
 from __future__ import annotations
 
@@ -70,6 +85,8 @@ SPEED_BANDS = {"congested": (5.0, 20.0), "free_flow": (60.0, 80.0), "braking": (
 BRAKING_DECELERATION = 7.0
 #: the default layout of the v2 study: the designed JRA viaduct (issue 14)
 LAYOUT = "jra_fixed_movable"
+#: dimensions of the study's model (:class:`StudyConfig` ``space``)
+SPACES = ("planar", "spatial")
 
 
 class PendingModelError(SpecError, NotImplementedError):
@@ -133,6 +150,16 @@ class StudyConfig:
         Record the energy balance (``OutputSpec(energy=True)``).
     vertical : bool
         Apply the record's real vertical component when it has one.
+    space : {'planar', 'spatial'}
+        Dimension of the study's model (:data:`SPACES`): the planar designed viaduct or its
+        spatial version (module docstring "Spatial").
+    incidence_deg : float
+        Spatial only: angle [deg] of the record's first horizontal from the deck axis
+        (``GroundExcitation.incidence_deg``: 0 = component a along the deck, b across it).
+    rayleigh : bool
+        Planar only: the viaduct's Rayleigh ``DampingSpec`` (True, the v2 default) or only the
+        members' stiffness-proportional damping (False: the damping the spatial model has, for
+        the planar-spatial comparison).
     """
 
     layout: str = LAYOUT
@@ -143,12 +170,24 @@ class StudyConfig:
     max_per_lane: Optional[int] = None
     energy: bool = True
     vertical: bool = True
+    space: str = "planar"
+    incidence_deg: float = 0.0
+    rayleigh: bool = True
 
     def __post_init__(self):
         from ..reference_bridge import LAYOUTS
 
         if self.layout not in LAYOUTS:
             raise SpecError("config.layout", self.layout, f"must be one of {LAYOUTS}")
+        if self.space not in SPACES:
+            raise SpecError("config.space", self.space, f"must be one of {SPACES}")
+        if self.space == "spatial":
+            if self.layout != LAYOUT:
+                raise SpecError("config.layout", self.layout, f"the spatial study has only {LAYOUT!r}")
+            if not math.isfinite(float(self.incidence_deg)):
+                raise SpecError("config.incidence_deg", self.incidence_deg, "must be finite")
+        elif self.incidence_deg != 0.0:
+            raise SpecError("config.incidence_deg", self.incidence_deg, "spatial-only: set space='spatial'")
         if self.lanes not in (2, 4):
             raise SpecError("config.lanes", self.lanes, "must be 2 or 4")
         vx.errors.check_positive("config.duration", self.duration)
@@ -190,10 +229,56 @@ def family_of(case: str) -> Tuple[CaseFamily, Optional[float]]:
     raise SpecError("case", case, f"is not a case of the v2 study; valid: {', '.join(valid)}")
 
 
-def deck(cfg: StudyConfig):
+def deck(cfg: StudyConfig, lanes: Optional[int] = None):
+    """The study's viaduct: planar ``reference_bridge.viaduct``, or its spatial version
+    (``models/reference_viaduct_3d.py`` :func:`jra_deck`) with ``lanes`` lanes (default
+    ``cfg.lanes``; the lanes are geometry only, the bridge is the same)."""
+    if cfg.space == "spatial":
+        from . import load_model
+
+        return load_model("reference_viaduct_3d").jra_deck(cfg.layout, elements_per_span=cfg.elements_per_span,
+                                                           lanes=lanes or cfg.lanes)
     from ..reference_bridge import viaduct
 
     return viaduct(cfg.layout, elements_per_span=cfg.elements_per_span)
+
+
+def spatial_placements(stream, deck_spec) -> tuple:
+    """The placements of a planar traffic ``stream`` (:func:`case_traffic`) on the spatial
+    ``deck_spec``: the same vehicle (kind, name, masses, axles, position, direction, speed) with
+    its spatial fields (``models/vehicle_library_3d.py`` EXTRA_3D: track width, CoG height, roll and
+    yaw inertia, lateral tyre stiffness and 1 % lateral tyre damping, body width) in the deck lane
+    of the planar lane's name. SpecError naming the lane when the deck has no such lane."""
+    from . import load_model
+
+    lib = load_model("vehicle_library_3d")
+    names = [ln.name for ln in deck_spec.lanes]
+    out = []
+    for tv in stream:
+        if tv.lane.name not in names:
+            raise SpecError("placement.lane", tv.lane.name, f"is not a lane of the spatial deck; lanes: {names}")
+        v = lib.make_vehicle_3d(tv.kind, tv.name)
+        out.append(dataclasses.replace(tv.placement, vehicle=v, lane=tv.lane.name))
+    return tuple(out)
+
+
+def smeared_added_mass(stream, deck_spec):
+    """The spatial ``deck_spec`` carrying the mass of ``stream`` smeared along the deck, per lane:
+    mass per length + Σ m / L and torsional inertia + Σ m z_lane² / L (the vehicles' mass
+    about the deck axis from their lane offsets; their height above it is left out). The traffic
+    weight comes with it (self weight of the deck). Same total mass as the planar point masses
+    (:func:`~vbi_exudyn.seismic_traffic.cases.added_masses`: axle loads / g = vehicle mass)."""
+    if not stream:
+        return deck_spec
+    L = deck_spec.length
+    z = {ln.name: ln.offset_z for ln in deck_spec.lanes}
+    m = sum(tv.placement.vehicle.total_mass for tv in stream)
+    for tv in stream:
+        if tv.lane.name not in z:
+            raise SpecError("placement.lane", tv.lane.name, f"is not a lane of the spatial deck; lanes: {list(z)}")
+    j = sum(tv.placement.vehicle.total_mass * z[tv.lane.name] ** 2 for tv in stream)
+    return dataclasses.replace(deck_spec, mass_per_length=deck_spec.mass_per_length + m / L,
+                               torsional_inertia=deck_spec.torsional_inertia + j / L)
 
 
 def deck_mass(deck_spec) -> float:
@@ -323,9 +408,11 @@ def density_matched_traffic(case: str, cfg: StudyConfig, seed: int = 1, record=N
 
 
 def build(case: str, *, record, cfg: Optional[StudyConfig] = None, seed: int = 1, vertical=None,
-          name: Optional[str] = None) -> vx.Scenario:
-    """The scenario of ``case`` under ``record`` (longitudinal GroundMotion; None: no earthquake)
-    and ``vertical`` (its real vertical component, used when ``cfg.vertical``), traffic ``seed``.
+          name: Optional[str] = None, transverse=None) -> vx.Scenario:
+    """The scenario of ``case`` under ``record`` (longitudinal GroundMotion, the first horizontal;
+    None: no earthquake), ``vertical`` (its real vertical component, used when ``cfg.vertical``)
+    and, spatial only, ``transverse`` (the second horizontal; None: the one horizontal acts along
+    ``cfg.incidence_deg``), traffic ``seed``.
 
     Raises :class:`PendingModelError` for the density-matched moving cases (their model is the
     rolling tyre model of issue 13); SpecError for an unknown case."""
@@ -335,22 +422,34 @@ def build(case: str, *, record, cfg: Optional[StudyConfig] = None, seed: int = 1
         raise PendingModelError("case", case, f"needs {fam.pending}, which is not built yet; its definition "
                                 "(vehicles, speeds, brake time) is density_matched_traffic(); the spring-held "
                                 "sensitivity case is 'moving_held'")
+    spatial = cfg.space == "spatial"
+    if transverse is not None and not spatial:
+        raise SpecError("transverse", getattr(transverse, "name", transverse), "spatial-only: set StudyConfig(space='spatial')")
     from ..reference_bridge import damping
 
-    d = deck(cfg)
     stream = case_traffic(case, cfg, seed)
+    d = deck(cfg, lanes=4 if (fam.sweep and stream) else None)
     kw = {}
     if fam.traffic == "added_mass":
-        if stream:
+        if stream and spatial:
+            d = smeared_added_mass(stream, d)
+        elif stream:
             kw["point_masses"] = C.added_masses(stream, d)
     elif stream:
-        kw["vehicles"] = tuple(tv.placement for tv in stream)
+        kw["vehicles"] = spatial_placements(stream, d) if spatial else tuple(tv.placement for tv in stream)
     if record is not None:
-        kw["excitation"] = vx.Excitation.uniform(**dict(zip(("longitudinal", "vertical"), prepare_pair(
-            record, vertical if cfg.vertical else None, cfg.duration))))
+        h, t, v = prepare_components(record, vertical if cfg.vertical else None, cfg.duration,
+                                     transverse=transverse)
+        if spatial:
+            kw["excitation"] = vx.Excitation.uniform(longitudinal=h, transverse=t, vertical=v,
+                                                     incidence_deg=float(cfg.incidence_deg))
+        else:
+            kw["excitation"] = vx.Excitation.uniform(**dict(zip(("longitudinal", "vertical"), (h, v))))
+    if not spatial and cfg.rayleigh:
+        kw["damping"] = damping(cfg.layout)
     xs = d.support_positions
     pts = tuple(0.5 * (xs[i] + xs[i + 1]) for i in range(len(xs) - 1))
-    return vx.Scenario(deck=d, duration=cfg.duration, dt=cfg.dt, damping=damping(cfg.layout),
+    return vx.Scenario(deck=d, duration=cfg.duration, dt=cfg.dt,
                        outputs=vx.OutputSpec(deck_points=pts, energy=cfg.energy), name=name or case, **kw)
 
 
@@ -358,14 +457,33 @@ def prepare_pair(horizontal, vertical, duration: float):
     """(horizontal, vertical or None) cut to the same ``duration`` window (the horizontal's, see
     :func:`~vbi_exudyn.seismic_traffic.cases.prepare_record`); the vertical is resampled to the
     horizontal's time step when it differs (both components of one station start together)."""
+    h, _, v = prepare_components(horizontal, vertical, duration)
+    return h, v
+
+
+def prepare_components(horizontal, vertical, duration: float, *, transverse=None):
+    """(horizontal, transverse or None, vertical or None) cut to one ``duration`` window, the
+    horizontal's (:func:`prepare_pair`, which this generalises to the second horizontal): the
+    other components resampled to the horizontal's step when it differs, all cut to the same
+    number of samples."""
     start = C.record_window(horizontal, duration)
     h = C.window(horizontal, start, duration)
-    if vertical is None:
-        return h, None
-    v = vertical if math.isclose(vertical.dt, horizontal.dt) else vertical.resampled(horizontal.dt)
-    v = C.window(v, start, duration)
-    n = min(h.npts, v.npts)
-    return (h.trimmed(0.0, (n - 1) * h.dt) if h.npts > n else h), (v.trimmed(0.0, (n - 1) * v.dt) if v.npts > n else v)
+    others = []
+    for g in (transverse, vertical):
+        if g is None:
+            others.append(None)
+            continue
+        g = g if math.isclose(g.dt, horizontal.dt) else g.resampled(horizontal.dt)
+        others.append(C.window(g, start, duration))
+    present = [g for g in others if g is not None]
+    if not present:
+        return h, None, None
+    n = min([h.npts] + [g.npts for g in present])
+
+    def cut(g):
+        return None if g is None else (g.trimmed(0.0, (n - 1) * g.dt) if g.npts > n else g)
+
+    return cut(h), cut(others[0]), cut(others[1])
 
 
 def held_longitudinal_frequencies(stream) -> dict:
@@ -400,12 +518,16 @@ def describe(cfg: Optional[StudyConfig] = None, seed: int = 1) -> list:
             if fam.traffic == "held_moving":
                 mass += " (whole stream over the record; far less on the deck at a time)"
         status = f"pending: {fam.pending}" if fam.pending else ("sensitivity only" if fam.sensitivity else "runs")
-        rows.append({"family": fam.name, "description": fam.description, "status": status,
+        desc = fam.description
+        if cfg.space == "spatial" and fam.traffic == "added_mass":
+            desc += " (spatial: the same mass smeared per lane, smeared_added_mass)"
+        rows.append({"family": fam.name, "description": desc, "status": status,
                      "traffic_t": mass, "percent_of_deck_mass": frac})
     return rows
 
 
 __all__ = ["FAMILIES", "RUNNABLE", "SWEEP_FRACTIONS", "SWEEP_MIX", "CaseFamily", "StudyConfig", "PendingModelError",
-           "MovingDefinition", "all_cases", "build", "case_traffic", "deck_mass", "density_matched_traffic",
+           "MovingDefinition", "SPACES", "all_cases", "build", "case_traffic", "prepare_components",
+           "smeared_added_mass", "spatial_placements", "deck_mass", "density_matched_traffic",
            "held_longitudinal_frequencies", "prepare_pair",
            "describe", "design_live_load", "family_of", "sweep_case", "sweep_traffic", "traffic_mass"]

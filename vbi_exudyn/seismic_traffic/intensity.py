@@ -24,6 +24,18 @@ scaled by the record's factor. Every other motion is horizontal only (no vertica
 synthesised: a V/H model is not a recorded vertical). Without the records directory the suites
 are horizontal only and say so (``vertical_source``).
 
+Spatial suites (``suite(..., space='spatial')``, issue 16 item 7): one motion per *record*, not
+per component: component a is the first horizontal (along the deck at incidence 0), component b
+the second (``transverse``), both scaled by the record's one factor (the set is scaled on both
+components in the planar study too, so the scaling is unchanged), and the recorded vertical
+where there is one (#9, #20: all three from the station's files, the station horizontal nearest
+in PGA to component a taken as the first). A suite with only one horizontal per record (``quick``:
+the built-in synthetic) keeps ``transverse=None``: no second horizontal is synthesised (a delayed
+copy is not a record); the one component then acts along the incidence angle (its projections on
+x and z), so the study's ``incidence_deg`` is what gives it transverse shaking. The motions are
+named ``ffNN`` (the planar ``ffNNa`` is the same record's component a, i.e. the planar run of the
+spatial motion's longitudinal component).
+
 T1 (:func:`viaduct_T1`): the sliding period of ``'jra_fixed_movable'``, 0.546 s (the fixed pier
 P1 carrying the deck with the movable bearings sliding; the Rayleigh damping is calibrated
 there, :data:`vbi_exudyn.reference_bridge.FIXED_MOVABLE_DAMPING_FREQUENCIES`).
@@ -70,12 +82,19 @@ class StudyRecord:
     sa_t1_g: float
     suite: str
     vertical_source: str = "none"
+    transverse: Optional[object] = None
 
     def scaled(self, level: float) -> "StudyRecord":
         """The motion times ``level`` (an IDA stripe)."""
         return StudyRecord(f"{self.name}", self.horizontal.scaled(level),
                            None if self.vertical is None else self.vertical.scaled(level), self.factor * level,
-                           self.sa_t1_g * level, self.suite, self.vertical_source)
+                           self.sa_t1_g * level, self.suite, self.vertical_source,
+                           None if self.transverse is None else self.transverse.scaled(level))
+
+    @property
+    def planar_name(self) -> str:
+        """Name of the planar motion of this record's first horizontal (``ffNNa`` for ``ffNN``)."""
+        return self.name + "a" if self.transverse is not None and self.name.startswith("ff") else self.name
 
 
 def viaduct_T1(layout: str = "jra_fixed_movable") -> float:
@@ -132,12 +151,34 @@ def _scaled_set(name: str, T1: float):
     return tuple(jra_scaled_set("far_field", T1=T1, eq_type=name[-2:].strip("_"), ground="II"))
 
 
+def _station_three(subset: str, rid, a, b, factor: float):
+    """(first horizontal, second, vertical or None, source) for a spatial motion: from the station
+    files when the record has a recorded vertical and the directory is present (the station
+    horizontal nearest in PGA to component ``a`` first), else the set's two components."""
+    from vbi_exudyn.records.locate import records_dir
+    from vbi_exudyn.records.vertical import P695_RECORDED_VERTICALS, three_component_set
+
+    st = P695_RECORDED_VERTICALS.get((subset, rid))
+    if st is None:
+        return a, b, None, "none recorded in the set"
+    d = records_dir(required=False)
+    if d is None:
+        return a, b, None, f"{st} vertical exists, records directory absent"
+    tc = three_component_set(st, d)
+    pga = a.pga / factor
+    h1, h2 = sorted((tc.h1, tc.h2), key=lambda c: abs(math.log(c.pga / pga)))
+    return h1.scaled(factor), h2.scaled(factor), tc.v.scaled(factor), f"recorded ({st}, all three from the station)"
+
+
 def suite(name: str, *, T1: Optional[float] = None, limit: Optional[int] = None, vertical: bool = True,
-          layout: str = "jra_fixed_movable") -> Tuple[StudyRecord, ...]:
+          layout: str = "jra_fixed_movable", space: str = "planar") -> Tuple[StudyRecord, ...]:
     """The motions of suite ``name`` (:data:`SUITES`), scaled at ``T1`` (default :func:`viaduct_T1`).
-    ``limit``: the first n motions (records in set order, component a before b)."""
+    ``limit``: the first n motions (records in set order, component a before b). ``space='spatial'``:
+    one motion per record with both horizontals (module docstring "Spatial suites")."""
     if name not in SUITES:
         raise SpecError("records.suite", name, f"must be one of {SUITES}")
+    if space not in ("planar", "spatial"):
+        raise SpecError("records.space", space, "must be 'planar' or 'spatial'")
     if limit is not None and (isinstance(limit, bool) or int(limit) < 1):
         raise SpecError("records.limit", limit, "must be a positive integer")
     T1 = viaduct_T1(layout) if T1 is None else float(T1)
@@ -149,6 +190,14 @@ def suite(name: str, *, T1: Optional[float] = None, limit: Optional[int] = None,
                             "none (the built-in vertical is synthetic)"),)[:limit]
     sets = _scaled_set(name, T1)
     out = []
+    if space == "spatial":
+        for sr in sets[:limit]:
+            a, b = sr.components
+            h, t, v, src = _station_three("far_field", sr.record_id, a, b, sr.factor)
+            if not vertical:
+                v, src = None, "not asked (vertical=False)"
+            out.append(StudyRecord(f"ff{int(sr.record_id):02d}", h, v, float(sr.factor), _sa_g(h, T1), name, src, t))
+        return tuple(out)
     for sr in sets:
         for comp, gm in zip("ab", sr.components):
             if limit is not None and len(out) >= int(limit):

@@ -32,6 +32,19 @@ COMPONENT_COLS = ("pier_top_ux_P1", "pier_top_ux_P2", "drift_P1", "drift_P2", "d
                   "bearing_ux_P2", "bearing_ux_A2", "bearing_force_A1", "bearing_force_P1", "bearing_force_P2",
                   "bearing_force_A2", "bearing_energy_A1", "bearing_energy_P2", "bearing_energy_A2", "deck_ax_max",
                   "deck_ay_max")
+#: spatial additions (issue 16 item 7): the transverse plane of each pier, the fixed line's bearings in z,
+#: deck torsion and transverse acceleration, vehicle safety
+SPATIAL_KEY_METRICS = ("pier_top_uz_P1", "pier_top_uz_P2", "drift_z_P1", "drift_z_P2", "displacement_ductility_z_P1",
+                       "displacement_ductility_z_P2", "base_shear_z_P1", "base_shear_z_P2", "pier_top_az_P1",
+                       "pier_top_az_P2", "bearing_force_z_P1L", "bearing_force_z_P1R", "deck_torsion_max", "deck_az_max",
+                       "deck_uz_rel_max")
+SPATIAL_COMPONENT_COLS = SPATIAL_KEY_METRICS + ("residual_drift_z_P1", "ductility_z_P1", "ductility_z_P2")
+#: vehicle safety columns of the spatial report (comparison.SPATIAL_VEHICLE_METRICS)
+SAFETY_COLS = ("safety_max_unloading_ratio", "safety_max_wheel_liftoff", "safety_max_line_liftoff",
+               "safety_max_lateral_slip", "vehicle_lateral_drift_max", "safety_max_roll", "safety_n_overturned")
+#: longitudinal metrics compared between the planar and the spatial model (same records)
+PLANAR_SPATIAL_METRICS = ("pier_top_ux_P1", "drift_P1", "displacement_ductility_P1", "pier_top_ax_P1",
+                          "base_shear_P1", "bearing_ux_P2", "deck_ax_max", "energy_hinges", "energy_friction")
 COLORS = {"bridge_alone": "k", "added_mass": "tab:blue", "parked": "tab:orange", "moving_held": "tab:green"}
 
 
@@ -247,8 +260,68 @@ LIMITS = [
 ]
 
 
+SPATIAL_LIMITS = [
+    "**Spatial model (issue 16 item 7)**: the designed viaduct's spatial version (`models/reference_viaduct_3d.py` "
+    "`jra_deck`), whose transverse and torsional values (I_lateral, J, bearing spacing, lane offsets) are "
+    "representative, chosen by the project, not from a design. Lanes: the planar study's lanes with their z "
+    "offsets (2 lanes at ±1.75 m; the sweep's 4 queue lanes at ±1.31 and ±3.94 m).",
+    "Damping: the spatial engine does not build the Rayleigh `DampingSpec` yet. The spatial runs have only the "
+    "members' stiffness-proportional damping (deck 2 % at its first vertical frequency, piers 2 % at their "
+    "cantilever frequencies), far less than the planar study's 2 % at the sliding T1. The planar comparator runs "
+    "of this report use the same member damping (`StudyConfig(rayleigh=False)`), so the planar-spatial "
+    "comparison is like for like; neither is the planar study's Rayleigh-damped model.",
+    "Added mass: point masses are not built in a spatial model yet, so `added_mass` is the same traffic mass "
+    "smeared per lane along the deck (mass per length plus m z² torsional inertia; EN 1998-2 §4.1.2 treats the "
+    "seismic traffic mass as distributed). The same total as the planar point masses, not the same distribution.",
+    "Bearings: no movement limit / stopper on the movable bearings (spatial stoppers not built yet; planar: "
+    "0.30 m). The guided movable bearings are held in z; their `shear_force_z` channel does not carry the guide's "
+    "reaction (measured ~1e-7 N), so only the fixed line P1's transverse bearing forces are reported.",
+    "Records: each record's two horizontals (component a along the deck at the incidence angle, b across) "
+    "with one scale factor (the planar set's). The suite is scaled at the planar sliding T1, not at a "
+    "transverse period. A suite with one horizontal per record (`quick`) applies it along the incidence angle; "
+    "no second horizontal is synthesised.",
+    "Modal explanation: the in-/out-of-phase modal machinery (`seismic_traffic.modal`) is planar; the spatial "
+    "report lists the spatial modes' frequencies and kinds only.",
+    "Deck: built straight (no dead-load camber in spatial); vehicles ride the dead-load sag.",
+]
+
+
+def spatial_modes(cfg, n: int = 10) -> list:
+    """[(case, f [Hz], kind)] of the spatial bridge alone and the parked traffic (seed 1) about their
+    static state (initial stiffness: friction bearings stuck)."""
+    import vbi_exudyn as vx
+
+    rows = []
+    for c in ("bridge_alone", "parked"):
+        sc = F.build(c, record=None, cfg=cfg).replace(duration=0.01, dt=0.002)
+        m = vx.compile_scenario(sc).modes(n)
+        rows += [{"case": c, "mode": i + 1, "f_Hz": float(f), "T_s": 1.0 / float(f), "kind": k}
+                 for i, (f, k) in enumerate(zip(m.frequencies, m.kinds))]
+    return rows
+
+
+def planar_spatial_rows(spatial_df, planar_df, metrics=PLANAR_SPATIAL_METRICS) -> list:
+    """Per case and metric: the GM ratio to the bridge alone in the spatial model and in the planar
+    comparator (the same records' component a and vertical, the same member damping), and the
+    spatial GM over the planar GM."""
+    a, _ = _main(spatial_df)
+    b, _ = _main(planar_df)
+    ms = [m for m in metrics if m in a.columns and m in b.columns]
+    sa = {(r["metric"], r["case"]): r for r in S.ratio_statistics(a, ms, as_frame=False)}
+    sb = {(r["metric"], r["case"]): r for r in S.ratio_statistics(b, ms, as_frame=False)}
+    rows = []
+    for (m, c), r in sa.items():
+        q = sb.get((m, c))
+        g1, g2 = r["geometric_mean"], (q or {}).get("geometric_mean", math.nan)
+        rows.append({"case": c, "metric": m, "spatial": CL.fmt_ratio(r), "planar": CL.fmt_ratio(q),
+                     "spatial / planar": g1 / g2 if (math.isfinite(g1) and math.isfinite(g2) and g2 > 0) else math.nan})
+    return rows
+
+
 def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
     out = Path(out)
+    if getattr(cfg, "space", "planar") == "spatial":
+        return write_spatial(out, df=df, params=params, recs=recs, cases=cases, bench=bench, cfg=cfg)
     stats = statistics_rows(df)
     # statistics.csv: every ratio to the bridge alone (all aggregated and per-component metrics and
     # the energy terms); the report shows KEY_METRICS
@@ -368,6 +441,129 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
            "## Figures", ""]
     txt += [f"![{Path(f).stem}]({Path(f).name})" for f in figs]
     txt += ["", "## Limits", ""] + [f"* {s}" for s in LIMITS] + [""]
+    p = out / "report.md"
+    p.write_text("\n".join(txt), encoding="utf-8")
+    return p
+
+
+def write_spatial(out, *, df, params, recs, cases, bench, cfg) -> Path:
+    """report.md of the spatial study (issue 16 item 7): the planar report's sections on the spatial
+    runs (statistics, claims, energy, sweep, IDA, per-component) without the planar modal
+    explanation, plus the spatial per-component metrics (both planes of each pier, bearings in z,
+    deck torsion), vehicle safety, the spatial modes, and planar-against-spatial ratios for the same
+    records (``space == 'planar'`` rows: the comparator)."""
+    import pandas as pd
+
+    from .comparison import ratio_metrics
+
+    out = Path(out)
+    planar = df[df["space"] == "planar"] if "space" in df else df.iloc[0:0]
+    df = df[df["space"] == "spatial"] if "space" in df else df
+    keys = KEY_METRICS + SPATIAL_KEY_METRICS
+    stats = statistics_rows(df, keys)
+    every = list(dict.fromkeys(ratio_metrics(df.columns) + [m for m in keys if m in df.columns]
+                               + [c for c in df.columns if c.startswith("energy_") and not c.endswith(("_share", "closure"))]))
+    pd.DataFrame(statistics_rows(df, every)).to_csv(out / "statistics.csv", index=False)
+    modes = spatial_modes(cfg)
+    (out / "modal.json").write_text(json.dumps({"spatial_modes": modes}, indent=1, default=float))
+    sub, _ = _main(df)
+    n_rec = int(sub["motion"].nunique())
+    n_seeds = int(df["traffic_seed"].max())
+    label = (f"**Run size: {n_rec} record(s) × {len(cases)} case(s) × up to {n_seeds} seed(s), {len(df)} spatial runs "
+             f"(+ {len(planar)} planar comparator runs), {params['duration']:g} s windows, {cfg.elements_per_span} "
+             f"elements per span, suite `{params['suite']}`, incidence {cfg.incidence_deg:g}°.** ")
+    label += ("" if n_rec >= 10 and n_seeds >= 3 else "This is a **small run**, not the spatial study (≥ 10 records): "
+              "its numbers show what the study produces and are not the study's result.")
+    settings = {k: params[k] for k in ("suite", "duration", "dt", "elements_per_span", "lanes", "max_per_lane",
+                                       "seeds", "levels", "fractions", "incidence_deg")}
+    settings.update({"records": n_rec, "spatial runs": len(df), "planar comparator runs": len(planar),
+                     "workers": bench["workers"], "wall time of this invocation [s]": round(bench["wall_time_s"], 1),
+                     "sum of run wall times [s]": round(bench["sum_run_time_s"], 1)})
+    er = E.partition_table(sub, [c for c in dict.fromkeys(sub["case"])])
+    figs = [component_figure(df, out)] + ([energy_figure(er, out)] if er else [])
+    sw_rows, sw_figs = sweep_section(df, out, stats)
+    ida_txt, ida_figs = ida_section(df, out)
+    figs += sw_figs + ida_figs + history_figures(df, out, recs)
+    fl = F.held_longitudinal_frequencies(F.sweep_traffic(0.3, cfg) + F.case_traffic("parked", cfg))
+    cl = CL.claims_table(stats, modal={}, energy_rows=er, held_frequencies=fl, T1=I.viaduct_T1(cfg.layout))
+    comp_cols = [k for k in COMPONENT_COLS + SPATIAL_COMPONENT_COLS if k in sub]
+    comp_mean = [{"case": c, **{k: float(sub[sub["case"] == c][k].astype(float).mean()) for k in comp_cols}}
+                 for c in dict.fromkeys(sub["case"])]
+    saf_cols = [k for k in SAFETY_COLS if k in sub]
+    saf = [{"case": c, **{k: float(sub[sub["case"] == c][k].astype(float).max()) for k in saf_cols}}
+           for c in dict.fromkeys(sub["case"]) if sub[sub["case"] == c]["n_vehicles"].max() > 0]
+    ps = planar_spatial_rows(df, planar) if len(planar) else []
+    sp_b = (f" Spatial runs: mean {bench['spatial_mean_run_time_s']:.1f} s per run (per case: "
+            + ", ".join(f"{k} {v:.1f}" for k, v in bench["spatial_per_case_s"].items())
+            + f"); planar comparator runs {bench['planar_mean_run_time_s']:.1f} s. At the spatial mean, "
+            f"{bench['spatial_full_runs']} spatial runs (10 records × 6 cases × 3 seeds, the bridge alone once per "
+            f"record) would take about **{bench['spatial_full_estimate_h']:.1f} h** on {bench['workers']} worker(s) at "
+            "this window and mesh; a run's cost scales with duration / dt, with the number of vehicles and with the "
+            "mesh (20 s windows and 10 elements per span: about 5 × 2 = 10 times more per run)."
+            if "spatial_mean_run_time_s" in bench else "")
+    txt = ["# Seismic traffic study v2, spatial: traffic against the bridge alone under three components (issue 16 item 7)", "",
+           label, "",
+           f"Regenerate with `{params.get('_command', 'python models/studies/seismic_traffic_v2.py --space spatial --out ' + out.as_posix())}` "
+           "(`--resume` reuses the runs in `runs/`). Units: m, N, J, m/s², rad; drift is dimensionless.", "",
+           "## Settings and benchmark", "", md_table([settings], list(settings)), "",
+           f"Benchmark: {bench['runs']} runs in {bench['wall_time_s']:.1f} s with {bench['workers']} local worker(s)."
+           + sp_b + (f" Machine load average (1 min) at the end: {bench['load_average_1min']:.1f} on "
+                     f"{bench.get('cpu_count', '?')} cores (a shared machine)." if math.isfinite(bench.get("load_average_1min", float("nan"))) else ""), "",
+           "## Case families", "",
+           "The same families, vehicles and masses as the planar study (`families.case_traffic` is shared); each "
+           "vehicle in its own eccentric lane with its spatial fields (`families.spatial_placements`). `added_mass` is "
+           "smeared per lane (`families.smeared_added_mass`, see Limits). The moving families raise the same "
+           "`PendingModelError` until the rolling tyres of issue 13 exist.", "",
+           md_table(F.describe(cfg), ["family", "description", "status", "traffic_t", "percent_of_deck_mass"],
+                    ["family", "what", "status", "traffic [t] (seed 1)", "% of deck mass"]), "",
+           "## Records", "",
+           md_table([{"record": sr.name, "factor": sr.factor, "Sa(T1) [g] (a)": sr.sa_t1_g,
+                      "PGA a [g]": sr.horizontal.pga / I.G,
+                      "PGA b [g]": (sr.transverse.pga / I.G if sr.transverse is not None else "none (one horizontal)"),
+                      "vertical": sr.vertical_source} for sr in recs],
+                    ["record", "factor", "Sa(T1) [g] (a)", "PGA a [g]", "PGA b [g]", "vertical"]), "",
+           f"Component a acts at {cfg.incidence_deg:g}° from the deck axis, b at 90° to it; the planar comparator runs "
+           "the record's component a (and vertical) as `<record>a`.", "",
+           *validity_section(df),
+           "## Claims of the published ABAQUS+MATLAB study against our results (spatial)", "",
+           md_table(cl, ["claim", "published", "ours", "why"], ["#", "published claim", "our result (GM ratio, CI, p)", "why"]), "",
+           "## Per-component results (main intensity level)", "",
+           "Mean over the runs of each case: each pier in both planes (`*_z_` = transverse plane, from "
+           "`meta['piers'][p]['transverse']` and `meta['hinges'][p]['transverse']`), the bearings (x; z for the "
+           "fixed line), the deck (torsion [rad], transverse acceleration, transverse displacement).", "",
+           md_table(comp_mean, ["case"] + comp_cols), "",
+           "## Vehicle safety (spatial)", "",
+           "Worst over the runs of each case (`vbi_exudyn.vehicle_safety`): wheel unloading ratio (1 = a wheel lifted "
+           "off), longest wheel and wheel-line lift-off [s], tyre lateral sliding [m], lateral drift of the body in its "
+           "lane [m] (`body/uz_rel`: tyre deflection + sliding + roll sway; lane margin (3.5 − 2.5)/2 = 0.5 m for a "
+           "truck), roll [rad], vehicles overturned.", "",
+           (md_table(saf, ["case"] + saf_cols) if saf else "(no vehicles)"), "",
+           "## Statistics of the ratios to the bridge alone", "",
+           "As in the planar report: GM over records (seeds averaged in log first), BCa bootstrap 95 % CI, β, β_seed, "
+           "two-sided paired Wilcoxon p.", "",
+           S.statistics_markdown(stats), "",
+           "Significant effects (Wilcoxon p < 0.05): " + ("; ".join(S.significant_effects(stats)) or "none") + ".", "",
+           "## Planar against spatial, the same records", "",
+           ("The ratio to the bridge alone of each longitudinal metric in the spatial model (three components) and in "
+            "the planar model under the same records' component a and vertical, with the same member damping. "
+            "`spatial / planar` near 1: the planar study's ratio holds in the spatial model; away from 1: the "
+            "transverse shaking, the lane eccentricity or the vehicles' roll change it.") if ps else
+           "(no planar comparator runs: `--compare-planar 0`)", "",
+           (md_table(ps, ["case", "metric", "spatial", "planar", "spatial / planar"]) if ps else ""), "",
+           "## Energy partition", "",
+           "Share of the input energy at the end of the run, mean over the runs of each case; `closure_max` = max "
+           "|balance error| / max |input| (check ≤ 2 %).", "",
+           md_table(er, ["case", "runs", "input_MJ"] + list(E.TERMS) + ["closure_max"]), "",
+           "## Traffic-mass sweep", "",
+           (md_table(sw_rows, list(dict.fromkeys(k for r in sw_rows for k in r))) if sw_rows else "(not run)"), "",
+           "## IDA and fragility", "", *ida_txt,
+           "## Spatial modes", "",
+           "Initial-stiffness modes (friction bearings stuck) of the spatial bridge alone and with the parked traffic "
+           "(seed 1); kinds from the engine's modal energy shares.", "",
+           md_table(modes, ["case", "mode", "f_Hz", "T_s", "kind"]), "",
+           "## Figures", ""]
+    txt += [f"![{Path(f).stem}]({Path(f).name})" for f in figs]
+    txt += ["", "## Limits", ""] + [f"* {x}" for x in SPATIAL_LIMITS + LIMITS[:2] + LIMITS[3:]] + [""]
     p = out / "report.md"
     p.write_text("\n".join(txt), encoding="utf-8")
     return p

@@ -212,13 +212,15 @@ def test_two_record_spatial_quick_study(tmp_path):
     # the energy partition closes for every run (issue: <= 2 % of the peak input; measured ~4e-5)
     assert (df["energy_closure"] <= 0.02).all()
     # the 0 % sweep is the bridge alone, to the last bit, in both dimensions
-    num = [c for c in df.columns if df[c].dtype.kind == "f" and c != "wall_time_s" and not c.endswith("/alone")]
+    num = [c for c in df.columns if df[c].dtype.kind == "f" and c not in ("wall_time_s", "sweep_fraction")
+           and not c.endswith("/alone")]
     for space in ("spatial", "planar"):
         s = df[df["space"] == space]
         for rec in s["record"].unique():
             a = s[(s["record"] == rec) & (s["case"] == "bridge_alone")][num].iloc[0]
             z = s[(s["record"] == rec) & (s["case"] == "sweep_parked_00pct")][num].iloc[0]
-            assert np.array_equal(a.values, z.values, equal_nan=True)
+            diff = [c for c in num if not np.array_equal(a[[c]].values, z[[c]].values, equal_nan=True)]
+            assert diff == [], (space, rec, diff)
     # spatial per-component metrics: both planes of each pier, bearings, torsion, vehicle safety
     for col in ("drift_z_P1", "displacement_ductility_z_P1", "base_shear_z_P1", "pier_top_uz_P2", "bearing_force_z_P1L",
                 "bearing_ux_P2", "deck_torsion_max", "deck_az_max"):

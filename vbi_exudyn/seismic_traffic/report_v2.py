@@ -446,6 +446,47 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
     return p
 
 
+def lane_margin(case: str, cfg) -> float:
+    """Smallest (lane width - vehicle width) / 2 [m] over the vehicles of ``case`` (seed 1): how far a
+    vehicle centred in its lane can drift before it leaves the lane (NaN without vehicles). A
+    drift beyond it puts the vehicle into the next lane (collisions are not modelled)."""
+    sc = F.build(case, record=None, cfg=cfg)
+    w = {ln.name: ln.width for ln in sc.deck.lanes}
+    return min(((w[p.lane] - p.vehicle.width) / 2 for p in sc.vehicles), default=math.nan)
+
+
+def spatial_history_figures(out, recs) -> list:
+    """Per record (the first two): pier-top transverse displacement of each pier and the deck torsion
+    at each midspan, for the cases whose histories were kept (``runs/*.npz``)."""
+    files = []
+    plt = _plt()
+    for sr in recs[:2]:
+        hist = {}
+        for c in ("bridge_alone", "added_mass", "parked", "moving_held"):
+            p = Path(out) / "runs" / f"{sr.name}@x1__{c}__s1.npz"
+            if p.is_file():
+                z = np.load(p)
+                hist[c] = {k.replace("|", "/"): z[k] for k in z.files}
+        if not hist:
+            continue
+        keys = sorted({k for h in hist.values() for k in h if k.endswith("/top/uz_rel") or k.endswith("/torsion")})
+        if not keys:
+            continue
+        fig, axes = plt.subplots(len(keys), 1, figsize=(9, 2.2 * len(keys)), squeeze=False, sharex=True)
+        for ax, k in zip(axes[:, 0], keys):
+            for c, h in hist.items():
+                if k in h:
+                    ax.plot(h["time"], (1e3 if k.endswith("uz_rel") else 1.0) * h[k], lw=0.8, color=COLORS.get(c), label=c)
+            ax.set_ylabel(k.replace("/top/uz_rel", " uz [mm]").replace("/torsion", " torsion [rad]"), fontsize=8)
+            ax.grid(alpha=0.3)
+        axes[0, 0].legend(fontsize=8, ncol=len(hist))
+        axes[-1, 0].set_xlabel("time [s]")
+        fig.suptitle(f"transverse pier-top displacement and deck torsion, record {sr.name}")
+        fig.tight_layout()
+        files.append(_save(fig, Path(out) / f"transverse_{sr.name}.png"))
+    return files
+
+
 def write_spatial(out, *, df, params, recs, cases, bench, cfg) -> Path:
     """report.md of the spatial study (issue 16 item 7): the planar report's sections on the spatial
     runs (statistics, claims, energy, sweep, IDA, per-component) without the planar modal
@@ -483,15 +524,24 @@ def write_spatial(out, *, df, params, recs, cases, bench, cfg) -> Path:
     figs = [component_figure(df, out)] + ([energy_figure(er, out)] if er else [])
     sw_rows, sw_figs = sweep_section(df, out, stats)
     ida_txt, ida_figs = ida_section(df, out)
-    figs += sw_figs + ida_figs + history_figures(df, out, recs)
+    figs += sw_figs + ida_figs + history_figures(df, out, recs) + spatial_history_figures(out, recs)
     fl = F.held_longitudinal_frequencies(F.sweep_traffic(0.3, cfg) + F.case_traffic("parked", cfg))
     cl = CL.claims_table(stats, modal={}, energy_rows=er, held_frequencies=fl, T1=I.viaduct_T1(cfg.layout))
     comp_cols = [k for k in COMPONENT_COLS + SPATIAL_COMPONENT_COLS if k in sub]
     comp_mean = [{"case": c, **{k: float(sub[sub["case"] == c][k].astype(float).mean()) for k in comp_cols}}
                  for c in dict.fromkeys(sub["case"])]
     saf_cols = [k for k in SAFETY_COLS if k in sub]
-    saf = [{"case": c, **{k: float(sub[sub["case"] == c][k].astype(float).max()) for k in saf_cols}}
-           for c in dict.fromkeys(sub["case"]) if sub[sub["case"] == c]["n_vehicles"].max() > 0]
+    saf = []
+    for c in dict.fromkeys(sub["case"]):
+        if not sub[sub["case"] == c]["n_vehicles"].max() > 0:
+            continue
+        r = {"case": c, **{k: float(sub[sub["case"] == c][k].astype(float).max()) for k in saf_cols}}
+        r["lane_margin_min_m"] = lane_margin(c, cfg)
+        if "vehicle_lateral_drift_max" in r and math.isfinite(r["lane_margin_min_m"]):
+            r["drift_beyond_margin"] = "yes" if r["vehicle_lateral_drift_max"] > r["lane_margin_min_m"] else "no"
+        saf.append(r)
+    if saf:
+        saf_cols = saf_cols + ["lane_margin_min_m", "drift_beyond_margin"]
     ps = planar_spatial_rows(df, planar) if len(planar) else []
     sp_b = (f" Spatial runs: mean {bench['spatial_mean_run_time_s']:.1f} s per run (per case: "
             + ", ".join(f"{k} {v:.1f}" for k, v in bench["spatial_per_case_s"].items())
@@ -499,7 +549,9 @@ def write_spatial(out, *, df, params, recs, cases, bench, cfg) -> Path:
             f"{bench['spatial_full_runs']} spatial runs (10 records × 6 cases × 3 seeds, the bridge alone once per "
             f"record) would take about **{bench['spatial_full_estimate_h']:.1f} h** on {bench['workers']} worker(s) at "
             "this window and mesh; a run's cost scales with duration / dt, with the number of vehicles and with the "
-            "mesh (20 s windows and 10 elements per span: about 5 × 2 = 10 times more per run)."
+            f"mesh: 20 s windows at 10 elements per span cost about 5 × 2 = 10 times more per run, i.e. about "
+            f"**{10 * bench['spatial_full_estimate_h']:.0f} h** for the 10-record spatial study at the settings of the "
+            "planar study (a rough linear extrapolation)."
             if "spatial_mean_run_time_s" in bench else "")
     txt = ["# Seismic traffic study v2, spatial: traffic against the bridge alone under three components (issue 16 item 7)", "",
            label, "",
@@ -535,8 +587,10 @@ def write_spatial(out, *, df, params, recs, cases, bench, cfg) -> Path:
            "## Vehicle safety (spatial)", "",
            "Worst over the runs of each case (`vbi_exudyn.vehicle_safety`): wheel unloading ratio (1 = a wheel lifted "
            "off), longest wheel and wheel-line lift-off [s], tyre lateral sliding [m], lateral drift of the body in its "
-           "lane [m] (`body/uz_rel`: tyre deflection + sliding + roll sway; lane margin (3.5 − 2.5)/2 = 0.5 m for a "
-           "truck), roll [rad], vehicles overturned.", "",
+           "lane [m] (`body/uz_rel`: tyre deflection + sliding + roll sway), roll [rad], vehicles overturned, and the "
+           "smallest lane margin (lane width − vehicle width)/2 of the case's vehicles (0.5 m for a truck in a 3.5 m "
+           "lane, 0.06 m in the sweep's 2.625 m queue lanes): a drift beyond it puts the vehicle into the next lane, "
+           "where a collision would follow (collisions are not modelled).", "",
            (md_table(saf, ["case"] + saf_cols) if saf else "(no vehicles)"), "",
            "## Statistics of the ratios to the bridge alone", "",
            "As in the planar report: GM over records (seeds averaged in log first), BCa bootstrap 95 % CI, β, β_seed, "

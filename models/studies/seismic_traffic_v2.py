@@ -24,7 +24,8 @@ runs the planar model under each record's component a and vertical with the same
 (``rayleigh=False``), and the report compares the planar and spatial ratios for the same records::
 
     python models/studies/seismic_traffic_v2.py --space spatial --out docs/studies/traffic_v2_spatial_small \
-        --quick --limit 2
+        --quick --suite p695_far_field --limit 2 --fractions 0,0.1 --levels 0.5,1 --workers 2 \
+        --families bridge_alone,added_mass,parked,sweep_parked,sweep_added_mass,moving_held
 
 Traffic seeds: every traffic case runs ``--seeds`` seeds per record (default 3); the bridge alone
 and the 0 % sweep level have no traffic and run once. Why 3: the seed rearranges the mix and gaps

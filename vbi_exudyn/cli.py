@@ -95,29 +95,11 @@ def _summary_table(results, patterns) -> str:
     return "\n".join(lines)
 
 
-@contextlib.contextmanager
 def records_option(directory):
-    """``--records DIR``: checked, then handed to everything that reads real records (also worker
-    processes started meanwhile) through ``VBI_EXUDYN_RECORDS``; restored afterwards."""
-    if directory is None:
-        yield None
-        return
-    from .records.locate import ENV_VAR, records_dir
+    """``--records DIR`` (:func:`vbi_exudyn.records.locate.use_records_dir`)."""
+    from .records.locate import use_records_dir
 
-    try:
-        path = records_dir(directory)
-    except SpecError as e:
-        raise SpecError("--records", directory, str(e).split(": ", 1)[-1] + "; give the directory of the real "
-                        "record files") from None
-    old = os.environ.get(ENV_VAR)
-    os.environ[ENV_VAR] = str(path)
-    try:
-        yield path
-    finally:
-        if old is None:
-            os.environ.pop(ENV_VAR, None)
-        else:
-            os.environ[ENV_VAR] = old
+    return use_records_dir(directory, field="--records")
 
 
 def _remove_run_files(out: Path) -> list:

@@ -48,6 +48,7 @@ from pathlib import Path
 import numpy as np
 
 import vbi_exudyn as vx
+from vbi_exudyn.records.locate import use_records_dir
 from vbi_exudyn.errors import SpecError
 from vbi_exudyn.seismic_traffic import use_models_dir
 
@@ -304,19 +305,10 @@ def main(argv=None) -> int:
               "elements_per_span", "layout", "max_per_lane", "space", "incidence_deg", "compare_planar"):
         ap.add_argument(f"--{k.replace('_', '-')}", dest=k, default=None)
     a = ap.parse_args(argv)
-    if a.records is not None:
-        import os
-
-        from vbi_exudyn.records.locate import ENV_VAR, records_dir
-
-        try:
-            os.environ[ENV_VAR] = str(records_dir(a.records))
-        except SpecError as e:
-            print(f"error: {e}", file=sys.stderr)
-            return 2
     ov = {k: getattr(a, k) for k in PARAMETERS if getattr(a, k, None) is not None}
     try:
-        df, b = run_study(a.out, workers=a.workers, resume=a.resume, quick=a.quick, **ov)
+        with use_records_dir(a.records, field="--records"):
+            df, b = run_study(a.out, workers=a.workers, resume=a.resume, quick=a.quick, **ov)
     except (SpecError, vx.RecordFormatError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

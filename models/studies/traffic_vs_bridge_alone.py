@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 import vbi_exudyn as vx
+from vbi_exudyn.records.locate import use_records_dir
 from vbi_exudyn.errors import SpecError
 from vbi_exudyn.seismic_traffic import use_models_dir
 
@@ -281,20 +282,11 @@ def main(argv=None) -> int:
     ap.add_argument("--records", default=None, help="directory of the real records of the 'shared' suite "
                                                     "(else $VBI_EXUDYN_RECORDS, ./shared/records, ../shared/records)")
     a = ap.parse_args(argv)
-    if a.records is not None:
-        import os
-
-        from vbi_exudyn.records.locate import ENV_VAR, records_dir
-
-        try:
-            os.environ[ENV_VAR] = str(records_dir(a.records))
-        except SpecError as e:
-            print(f"error: {e}", file=sys.stderr)
-            return 2
     ov = {k: v for k, v in (("suites", a.suites), ("limit", a.limit), ("cases", a.cases), ("record", a.record),
                             ("layout", a.layout)) if v is not None}
     try:
-        run_study(a.out, workers=a.workers, resume=a.resume, quick=a.quick, **ov)
+        with use_records_dir(a.records, field="--records"):
+            run_study(a.out, workers=a.workers, resume=a.resume, quick=a.quick, **ov)
     except (SpecError, vx.RecordFormatError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

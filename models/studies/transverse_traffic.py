@@ -189,13 +189,12 @@ def main(argv=None) -> int:
                                                     "./shared/records or ../shared/records)")
     a = ap.parse_args(argv)
     try:
-        if a.records:
-            from vbi_exudyn.records.locate import ENV_VAR, records_dir
+        from vbi_exudyn.records.locate import use_records_dir
 
-            os.environ[ENV_VAR] = str(records_dir(a.records))
         ov = {"record": a.record, **({"duration": a.duration} if a.duration else {})}
-        for r in run_study(a.out, quick=a.quick, **ov):
-            print(r)
+        with use_records_dir(a.records or None, field="--records"):
+            for r in run_study(a.out, quick=a.quick, **ov):
+                print(r)
     except (vx.SpecError, vx.RecordFormatError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -12,6 +12,7 @@ need none of this.
 """
 from __future__ import annotations
 
+import contextlib
 import os
 from pathlib import Path
 from typing import Optional, Union
@@ -49,3 +50,28 @@ def records_dir(explicit: Optional[Union[str, Path]] = None, *, required: bool =
         raise SpecError("records_dir", None,
                         f"no records directory: pass --records DIR or set {ENV_VAR}")
     return None
+
+
+@contextlib.contextmanager
+def use_records_dir(directory, *, field: str = "records"):
+    """Within the block, real records are read from ``directory`` (checked first): it is handed to
+    everything that reads them, worker processes started meanwhile included, through
+    ``VBI_EXUDYN_RECORDS``, restored afterwards. ``directory=None`` changes nothing. A missing
+    directory is a SpecError naming ``field`` (the CLI's ``--records``)."""
+    if directory is None:
+        yield None
+        return
+    try:
+        path = records_dir(directory)
+    except SpecError as e:
+        raise SpecError(field, directory, str(e).split(": ", 1)[-1] + "; give the directory of the real "
+                        "record files") from None
+    old = os.environ.get(ENV_VAR)
+    os.environ[ENV_VAR] = str(path)
+    try:
+        yield path
+    finally:
+        if old is None:
+            os.environ.pop(ENV_VAR, None)
+        else:
+            os.environ[ENV_VAR] = old

@@ -149,7 +149,7 @@ class ContactSet:
 
     def __init__(self, mbs, *, deck: BuiltDeck, approach_ground: BuiltGround, exit_ground: BuiltGround,
                  vehicles: List[BuiltVehicle],
-                 deck_length: float, duration: float, dt: float, unilateral: bool, roughness=None):
+                 deck_length: float, duration: float, dt: float, unilateral: bool, roughness=None, rolling=None):
         # compiled kernels, imported only when a model has vehicles (numba costs ~1 s and ~50 MB)
         from . import contact_kernels
         self._ck = contact_kernels
@@ -164,7 +164,8 @@ class ContactSet:
         for iv, bv in enumerate(vehicles):
             p = bv.placement
             for ia, (ax, ba) in enumerate(zip(p.vehicle.axles, bv.axles)):
-                rows.append(dict(iv=iv, ia=ia, axle=ax, built=ba))
+                roll = rolling[iv].axles[ia] if rolling is not None and rolling[iv] is not None else None
+                rows.append(dict(iv=iv, ia=ia, axle=ax, built=ba, roll=roll))
         self.x_table, self.v_table, self.offset, self.vehicle_index = travel_tables(
             [bv.placement for bv in vehicles], [axle_offsets(bv.placement) for bv in vehicles], self.L, duration, dt)
         for c, r in enumerate(rows):
@@ -174,9 +175,16 @@ class ContactSet:
         self.axle_index = np.array([r["ia"] for r in rows], dtype=int)
         self.ky = np.array([r["axle"].contact_stiffness for r in rows])
         self.cy = np.array([r["axle"].contact_damping for r in rows])
-        self.kx = np.array([r["axle"].k_longitudinal for r in rows])
-        self.cx = np.array([r["axle"].c_longitudinal for r in rows])
-        self.mu_x = np.array([r["axle"].tyre_friction if r["axle"].tyre_friction is not None else np.inf for r in rows])
+        # rolling tyres (engine/rolling.py): the x spring is the carcass k_x on the tread node
+        self.rolling = np.array([r["roll"] is not None for r in rows], dtype=bool)
+        self.rolling_row = {(r["iv"], r["ia"]): c for c, r in enumerate(rows) if r["roll"] is not None}
+        self.kx = np.array([r["roll"].k_x if r["roll"] is not None else r["axle"].k_longitudinal for r in rows])
+        self.cx = np.array([0.0 if r["roll"] is not None else r["axle"].c_longitudinal for r in rows])
+        self.mu_x = np.array([r["roll"].mu if r["roll"] is not None else
+                              (r["axle"].tyre_friction if r["axle"].tyre_friction is not None else np.inf) for r in rows])
+        self.sigma = np.array([r["roll"].sigma if r["roll"] is not None else np.inf for r in rows])
+        self.anchor = np.zeros(len(rows))  # rolling: marker travel + relaxation creep in the x offset [m]
+        self.creep_work = 0.0              # rolling: work dissipated by the relaxation creep [J]
         self._friction = bool(np.any(np.isfinite(self.mu_x)))
         self.slip = np.zeros(len(rows))  # longitudinal tyre slip [m] (enters the spring offset)
         # slip at the last converged step and its rate: a sliding tyre's slip is predicted for the
@@ -191,12 +199,15 @@ class ContactSet:
         self.rigid = np.array([vehicles[r["iv"]].rigid and r["built"].wheel_node < 0 for r in rows], dtype=bool)
         self.body_node = [vehicles[r["iv"]].body_node for r in rows]
         self.names = [f"vehicle/{vehicles[r['iv']].name}/axle{r['ia'] + 1}" for r in rows]
+        self._tread_node = [r["roll"].tread_node if r["roll"] is not None else -1 for r in rows]
         self.has_explicit = bool(np.any(self.cy > 0) or np.any(self.cx > 0) or roughness is not None)
         # connectors per contact: dict element -> (marker, connector, load); ROAD -> road connector
         self.conn = []
         for r in rows:
             # joint shifts can move the material coordinate by the bearing displacement: keep a margin
-            elements, approach, exit_ = reachable_elements(deck, r["x"], JOINT_MARGIN, self.L)
+            # a rolling wheel is where its vehicle is: its track gets a generous margin
+            margin = JOINT_MARGIN if r["roll"] is None else JOINT_MARGIN + 5.0 + 0.1 * float(np.ptp(r["x"]))
+            elements, approach, exit_ = reachable_elements(deck, r["x"], margin, self.L)
             table = {}
             for e in elements:
                 m = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=deck.elements[e], localPosition=[0.0, 0.0, 0.0]))
@@ -227,17 +238,26 @@ class ContactSet:
         # spring offsets last sent per wheel (NaN: the wheel's connector changed, send again)
         self._off_sent = np.full((n, 2), np.nan)
         self._rates = False  # True while some tyre slides (slip predicted from its committed rate)
+        self._any_rolling = bool(self.rolling.any())
         self._slip_moved = False  # True once the return mapping changed a slip in this step
 
     def _add_connector(self, mbs, m0, r):
         ax = r["axle"]
+        roll = r["roll"]
         c = mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
             markerNumbers=[m0, r["built"].contact_marker],
-            stiffness=[ax.k_longitudinal, ax.contact_stiffness, 0.0],
-            damping=[ax.c_longitudinal, ax.contact_damping, 0.0],
+            stiffness=[ax.k_longitudinal if roll is None else 0.0, ax.contact_stiffness, 0.0],
+            damping=[ax.c_longitudinal if roll is None else 0.0, ax.contact_damping, 0.0],
             offset=[0.0, r["built"].contact_height, 0.0], activeConnector=False,
             visualization=eii.VObjectConnectorCartesianSpringDamper(show=False)))
-        return (int(m0), int(c), -1)  # (marker, connector, load: none, the explicit force is in the offset)
+        cx = -1
+        if roll is not None:  # the tyre's longitudinal spring acts on the tread node
+            cx = int(mbs.AddObject(eii.ObjectConnectorCartesianSpringDamper(
+                markerNumbers=[m0, roll.tread_marker], stiffness=[roll.k_x, 0.0, 0.0], damping=[0.0, 0.0, 0.0],
+                offset=[0.0, 0.0, 0.0], activeConnector=False,
+                visualization=eii.VObjectConnectorCartesianSpringDamper(show=False))))
+        # (marker, connector, x connector of a rolling tyre or -1; the explicit force is in the offset)
+        return (int(m0), int(c), cx)
 
     # ------------------------------------------------------------------ after Assemble
     def finalize(self, mbs, n_ode2: int) -> None:
@@ -256,6 +276,12 @@ class ContactSet:
         self.th_idx = np.array([ltg(b)[2] if rig else self.dummy for b, rig in zip(self.body_node, self.rigid)], dtype=int)
         self.vy_ref = self.h.copy()  # the contact marker's reference y equals its height above the road
         self.vx_ref = np.array([mbs.GetNodeParameter(nd, "referenceCoordinates")[0] for nd in self.contact_node]) + self.lever
+        # rolling: the wheel centre (the held x spring's vehicle point) and the tread node
+        self.wx_idx, self.wx_ref = self.vx_idx.copy(), self.vx_ref.copy()
+        for c in np.flatnonzero(self.rolling):
+            tn = self._tread_node[c]
+            self.vx_idx[c] = ltg(tn)[0]
+            self.vx_ref[c] = mbs.GetNodeParameter(tn, "referenceCoordinates")[0]
         self.idx_y = np.full((self.n, 4), self.dummy, dtype=int)
         self.idx_x = np.full((self.n, 4), self.dummy, dtype=int)
         self.S = np.zeros((self.n, 4))
@@ -264,6 +290,7 @@ class ContactSet:
         self._gidx = np.full((self.n, 11), self.dummy, dtype=np.int64)
         self._gidx[:, 8], self._gidx[:, 9], self._gidx[:, 10] = self.vy_idx, self.vx_idx, self.th_idx
         self._par = np.zeros((self.n, 10))
+        self._par[:, 9] = self.rolling  # the x spring acts on a tread node (no lever terms)
         ck = self._ck
         for k, col in ((ck.LEVER, self.lever), (ck.H, self.h), (ck.Y_REF, self.vy_ref), (ck.X_REF, self.vx_ref),
                        (ck.KY, self.ky), (ck.CY, self.cy), (ck.KX, self.kx), (ck.CX, self.cx), (ck.MU, self.mu_x)):
@@ -273,6 +300,8 @@ class ContactSet:
         self._marker_of = np.full(self.n, -1, dtype=int)  # marker / connector of each wheel's location
         self._conn_of = np.full(self.n, -1, dtype=int)
         self._road = np.ones(self.n, dtype=bool)
+        self._connx_of = np.full(self.n, -1, dtype=int)
+        self._placed = False
 
     # ------------------------------------------------------------------ kinematics of travel
     def travel(self, t: float):
@@ -283,6 +312,11 @@ class ContactSet:
     def place(self, mbs, t_next: float, q_ext: np.ndarray) -> None:
         """Move every contact to its position at ``t_next`` (called in PreStep and before statics)."""
         s_travel, vx = self.travel(t_next)
+        if self._any_rolling:
+            x_roll, vx_roll = self._rolling_before(mbs, t_next, q_ext)
+            s_travel = s_travel.copy()
+            s_travel[self.rolling] = x_roll[self.rolling] + self.shift[self.rolling]
+            vx = np.where(self.rolling, vx_roll, vx)
         if self._rates:
             h = max(t_next - self.t_c, 0.0)
             self.slip = self.slip_c + (self.slip_rate + 0.5 * self.slip_acc * h) * h
@@ -290,6 +324,8 @@ class ContactSet:
             self.slip = self.slip_c.copy()
         self._fn_last = None
         x = self._material(s_travel, q_ext)
+        if self._any_rolling:
+            x = np.where(self.rolling, x_roll, x)
         self.x, self.vx = x, vx
         self.flips.fill(0)
         loc, xi, S, dS, road, changed = self._ck.locate_shape(x, self.deck.x_nodes, self.deck.element_length, self.L,
@@ -307,9 +343,47 @@ class ContactSet:
         for m0, xc in zip(self._marker_of[deck_w].tolist(), xi[deck_w].tolist()):
             set_mk(m0, "localPosition", [xc, 0.0, 0.0])
         self._road = road
+        if self._any_rolling:
+            self._rolling_after(q_ext)
         if self.has_explicit:
             self._update_extra(q_ext)
         self._send_offsets(mbs)
+
+    # ------------------------------------------------------------------ rolling tyres
+    def _rolling_before(self, mbs, t_next, q_ext):
+        """Rolling wheels before the marker moves: creep of the relaxation (explicit, exact for
+        the step's |V_x|), the deck point's absolute x, and the wheel's predicted material
+        coordinate and velocity at ``t_next``."""
+        v_ext = np.append(mbs.systemData.GetODE2Coordinates_t(), 0.0)
+        R = self.rolling
+        h = max(t_next - self.t_c, 0.0)
+        x_abs = self.wx_ref + q_ext[self.wx_idx]
+        v_abs = v_ext[self.wx_idx]
+        if self._placed:
+            u_d = (self.S * q_ext[self.idx_x]).sum(1)
+            v_d = (self.S * v_ext[self.idx_x]).sum(1)
+            _, _, f = self._kinematics(q_ext, v_ext)
+            e = np.where(R & self.in_contact, f / self.kx, 0.0)
+            vx_rel = v_abs - v_d
+            alpha = np.where(R & self.in_contact, 1.0 - np.exp(-np.abs(vx_rel) * h / self.sigma), 0.0)
+            self.creep_work += float(np.sum(np.abs(self.kx * e * e * alpha)))
+            self.anchor = self.anchor + alpha * e
+            self._X_old = self.x + u_d
+        else:
+            u_d = np.zeros(self.n)
+            v_d = np.zeros(self.n)
+            self._X_old = None
+        x_pred = x_abs + v_abs * h
+        return x_pred - u_d, v_abs - v_d
+
+    def _rolling_after(self, q_ext) -> None:
+        """Rolling wheels after the marker moved: the anchor keeps the tyre deflection continuous
+        (the tread point stays where it is while the marker moves to the new deck point)."""
+        X_new = self.x + (self.S * q_ext[self.idx_x]).sum(1)
+        if self._X_old is not None:
+            self.anchor = self.anchor - np.where(self.rolling, X_new - self._X_old, 0.0)
+        self._placed = True
+        self.gap_offset = np.where(self.rolling, self.anchor, self.gap_offset)
 
     def _switch(self, mbs, changed, loc, x) -> None:
         """Switch the connectors of wheels that moved to another element or road."""
@@ -321,13 +395,18 @@ class ContactSet:
                 raise RuntimeError(f"{self.names[c]}: no connector prepared at location {lc} (x = {x[c]:.3f} m)")
             if self.active_conn[c] is not None:
                 set_obj(self.active_conn[c][1], "activeConnector", False)
+                if self.active_conn[c][2] >= 0:
+                    set_obj(self.active_conn[c][2], "activeConnector", False)
             self.active_conn[c] = table[lc]
             self._marker_of[c] = table[lc][0]
             self._conn_of[c] = table[lc][1]
+            self._connx_of[c] = table[lc][2]
             self.location[c] = lc
             self._off_sent[c] = np.nan
             if self.in_contact[c]:
                 set_obj(self.active_conn[c][1], "activeConnector", True)
+                if table[lc][2] >= 0:
+                    set_obj(table[lc][2], "activeConnector", True)
             if lc < 0:
                 self.idx_y[c] = self.ground_y[lc]
                 self.idx_x[c] = self.ground_x[lc]
@@ -345,10 +424,13 @@ class ContactSet:
                                          self._par, self._off_sent)
         if only is not None:  # a boolean mask of the wheels to consider
             diff &= only
+        rows = np.flatnonzero(diff & self.rolling) if self._any_rolling else ()
         conn, a, b = self._ck.send_list(self._conn_of, ox, oy, diff, self._off_sent)
         set_obj = mbs.SetObjectParameter
         for cn, ax, by in zip(conn.tolist(), a.tolist(), b.tolist()):
             set_obj(cn, "offset", [ax, by, 0.0])
+        for c in rows:  # the x spring of a rolling tyre (its y offset is unused)
+            set_obj(int(self._connx_of[c]), "offset", [float(ox[c]), 0.0, 0.0])
 
     def _material(self, s_travel: np.ndarray, q_ext: np.ndarray) -> np.ndarray:
         """Material coordinate under each wheel on the road or deck it is on.
@@ -465,6 +547,8 @@ class ContactSet:
             self.flips[c] += 1
             self.in_contact[c] = bool(land[c])
             mbs.SetObjectParameter(self.active_conn[c][1], "activeConnector", bool(land[c]))
+            if self.active_conn[c][2] >= 0:
+                mbs.SetObjectParameter(self.active_conn[c][2], "activeConnector", bool(land[c]))
         self.lift_events += int(lift.sum())
         self.switches += int(lift.sum() + land.sum())
         if self.has_explicit:  # the explicit force of a landing wheel enters its offset

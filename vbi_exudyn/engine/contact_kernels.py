@@ -161,8 +161,11 @@ def kinematics(q, v, S, gidx, par, r, extra, road, x, gap, slip):
         else:
             xd += x[c]
             off = gap[c] + slip[c]
-        f[c] = (par[c, KX] * (par[c, X_REF] + q[gidx[c, 9]] + (lc - lever) - xd - off)
-                + par[c, CX] * (v[gidx[c, 9]] - ls * wth - vxd) + extra[c, 0])
+        if par[c, 9] != 0.0:  # rolling tyre: the x spring acts on the tread node (no lever)
+            f[c] = par[c, KX] * (par[c, X_REF] + q[gidx[c, 9]] - xd - off) + par[c, CX] * (v[gidx[c, 9]] - vxd) + extra[c, 0]
+        else:
+            f[c] = (par[c, KX] * (par[c, X_REF] + q[gidx[c, 9]] + (lc - lever) - xd - off)
+                    + par[c, CX] * (v[gidx[c, 9]] - ls * wth - vxd) + extra[c, 0])
     return fn, comp, f
 
 

@@ -67,6 +67,7 @@ class CompiledModel:
     _camber: dict = None
     _damping: object = field(default=None, repr=False)  # RayleighDampers of a DampingSpec
     _modal_damping: dict = field(default=None, repr=False)
+    _rolling: object = field(default=None, repr=False)  # issue 13: engine/rolling.RollingSet (rolling tyres)
 
     @property
     def channel_names(self) -> List[str]:
@@ -210,6 +211,8 @@ def compile_scenario(scenario: Scenario) -> CompiledModel:
     for p in scenario.vehicles:
         xf, vf = p.front_axle_x(np.array([0.0]), L)
         vehicles.append(build_vehicle(mbs, p, x_front0=float(xf[0]), vx0=float(vf[0]), gravity=scenario.gravity))
+    from . import rolling as _rolling  # issue 13 wiring: rolling tyres (tread nodes, brakes, loads)
+    rolling = _rolling.build_all(mbs, scenario, vehicles)
     contacts = None
     camber = None
     if vehicles:
@@ -221,7 +224,7 @@ def compile_scenario(scenario: Scenario) -> CompiledModel:
         contacts = ContactSet(mbs, deck=deck, approach_ground=sub.support_ground[0], exit_ground=sub.support_ground[-1],
                               vehicles=vehicles, deck_length=L,
                               duration=scenario.duration, dt=scenario.dt,
-                              unilateral=scenario.contact == "unilateral", roughness=road)
+                              unilateral=scenario.contact == "unilateral", roughness=road, rolling=rolling)
     for pm in scenario.point_masses:
         k = int(np.argmin(np.abs(deck.x_nodes - pm.x)))
         mbs.AddObject(eii.ObjectMassPoint2D(nodeNumber=deck.nodes[k], mass=pm.mass,
@@ -238,6 +241,7 @@ def compile_scenario(scenario: Scenario) -> CompiledModel:
     deck.coord_index = np.array([mbs.systemData.GetNodeLTGODE2(nd)[0] for nd in deck.nodes], dtype=int)
     if contacts is not None:
         contacts.finalize(mbs, n)
+    rolling_set = _rolling.make_set(mbs, rolling, contacts, scenario, sub, n)  # issue 13 wiring
     sv = scenario.solver
     tol = newton_tolerances(scenario)
     settings = simulation_settings(end_time=scenario.duration, n_steps=scenario.n_steps,
@@ -248,9 +252,11 @@ def compile_scenario(scenario: Scenario) -> CompiledModel:
     monitor = BearingMonitor(mbs, sub)
     monitor.bind(mbs, n, mbs.systemData.AEsize())
     rec = _make_recorder(mbs, scenario, deck, sub, monitor, vehicles, contacts, n)
+    _rolling.add_channels(rec, rolling_set, mbs)  # issue 13 wiring
     model = CompiledModel(scenario=scenario, _sc=sc, _mbs=mbs, _deck=deck, _sub=sub, _vehicles=vehicles,
                           _contacts=contacts, _forces=forces, _hooks=hooks, _recorder=rec, _settings=settings,
                           n_coordinates=n, _monitor=monitor)
+    model._rolling = rolling_set  # issue 13 wiring
     model._tolerances = tol
     # without vehicles the camber changes nothing: it is not computed (no "max_m")
     model._camber = camber or {"kind": "dead_load" if _cambered(scenario) else "none"}
@@ -672,6 +678,9 @@ def _run(model: CompiledModel, progress=None) -> Results:
         hooks.post_step.append(mon.seat_check(hooks))  # stops the run when a bearing leaves its seat
     if model._forces is not None:
         hooks.pre_step.append(lambda mbs_, t: model._forces.place(mbs_, t))
+    if model._rolling is not None:  # issue 13 wiring: drivers and brakes before the contact placement
+        from .rolling import install as _install_rolling
+        _install_rolling(model._rolling, hooks, sdata)
     if cs is not None:
         def place(mbs_, t):
             cs.place(mbs_, t, hooks.q_ext(mbs_))  # t = end of the step
@@ -746,6 +755,9 @@ def _run(model: CompiledModel, progress=None) -> Results:
             "bearings": _bearing_meta(model._sub, model._monitor, t_arr)}
     meta["solver"] = _solver_meta(model, grid, h_grid)
     meta["camber"] = dict(model._camber or {})
+    if model._rolling is not None:  # issue 13 wiring
+        from .rolling import meta as _rolling_meta
+        meta["rolling"] = _rolling_meta(model._rolling)
     if energy is not None:
         energy.add_channels(t_arr, ch, units, meta, sc.dt)
     t_end = float(t_arr[-1]) if len(t_arr) else 0.0

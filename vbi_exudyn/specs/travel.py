@@ -158,6 +158,16 @@ class VehiclePlacement:
         drives in; its centreline runs on the lane centreline plus ``lateral_offset``.
     lateral_offset : float
         Spatial only: [m] from the lane centreline (+ towards +z).
+    tyre : {"held"} or RollingTyre, optional
+        ``"held"``: the longitudinal tyre is a spring ``AxleSpec.k_longitudinal`` to a point that
+        travels with the speed profile (the profile is a constraint; today's model).  A
+        :class:`~vbi_exudyn.specs.drivers.RollingTyre`: every axle rolls with a spin coordinate
+        and a slip tyre, the longitudinal motion is free and the speed profile is the driver's
+        target.  Default (None): rolling with the class default tyre
+        (:func:`~vbi_exudyn.specs.drivers.default_tyre`) when a ``driver`` is given, else held.
+    driver : Cruise, Coast, InGear, Brake or Parked, optional
+        How the vehicle is driven (:mod:`vbi_exudyn.specs.drivers`); rolling tyres only; default
+        (with a rolling tyre) :class:`~vbi_exudyn.specs.drivers.Cruise`.
     """
 
     vehicle: VehicleSpec
@@ -167,11 +177,14 @@ class VehiclePlacement:
     speed: SpeedProfile = SpeedProfile.constant(0.0)
     lane: Optional[str] = None
     lateral_offset: float = 0.0
+    tyre: object = None
+    driver: object = None
 
     def __post_init__(self):
         if not isinstance(self.vehicle, VehicleSpec):
             raise SpecError("placement.vehicle", self.vehicle, "must be a VehicleSpec")
         _check_travel(self, f"vehicle[{self.vehicle.name}]")
+        self._check_tyre()
         if self.lane is not None and not isinstance(self.lane, str):
             raise SpecError(f"vehicle[{self.vehicle.name}].lane", self.lane, "must be a lane name")
         try:
@@ -180,6 +193,39 @@ class VehiclePlacement:
             raise SpecError(f"vehicle[{self.vehicle.name}].lateral_offset", self.lateral_offset, "must be a number") from None
         if not np.isfinite(off):
             raise SpecError(f"vehicle[{self.vehicle.name}].lateral_offset", self.lateral_offset, "must be finite")
+
+    def _check_tyre(self) -> None:
+        from .drivers import Cruise, RollingTyre, check_driver, check_target_speed, default_tyre
+
+        label = f"vehicle[{self.vehicle.name}]"
+        if self.tyre is None:
+            object.__setattr__(self, "tyre", default_tyre(self.vehicle) if self.driver is not None else "held")
+        if isinstance(self.tyre, str):
+            if self.tyre != "held":
+                raise SpecError(f"{label}.tyre", self.tyre, "must be 'held' or a RollingTyre")
+            if self.driver is not None:
+                raise SpecError(f"{label}.driver", self.driver, "a driver needs a rolling tyre (tyre='held' follows the speed profile)")
+            return
+        if not isinstance(self.tyre, RollingTyre):
+            raise SpecError(f"{label}.tyre", self.tyre, "must be 'held' or a RollingTyre")
+        if self.driver is None:
+            object.__setattr__(self, "driver", Cruise())
+        check_driver(self.driver, label)
+        check_target_speed(self.speed, label)
+
+    @property
+    def rolling(self) -> bool:
+        """Whether the vehicle rolls on slip tyres (free longitudinal motion)."""
+        return not isinstance(self.tyre, str)
+
+    def target_speed(self, t: float, travelled: float) -> float:
+        """The driver's target speed [m/s] at time ``t`` [s] after travelling ``travelled`` [m]."""
+        sp = self.speed
+        if sp.kind == "constant":
+            return float(sp.speeds[0])
+        if sp.kind == "time":
+            return float(np.interp(t, sp.points, sp.speeds))
+        return float(np.interp(travelled, sp.points, sp.speeds))
 
     def front_axle_x(self, t: np.ndarray, deck_length: float) -> Tuple[np.ndarray, np.ndarray]:
         """Global x [m] and x-velocity [m/s] of the front axle's contact point."""

@@ -364,8 +364,10 @@ class ContactSet:
             v_d = (self.S * v_ext[self.idx_x]).sum(1)
             _, _, f = self._kinematics(q_ext, v_ext)
             e = np.where(R & self.in_contact, f / self.kx, 0.0)
-            vx_rel = v_abs - v_d
-            alpha = np.where(R & self.in_contact, 1.0 - np.exp(-np.abs(vx_rel) * h / self.sigma), 0.0)
+            # relaxation by rolling: new tread enters the contact patch at the rolling speed |Omega R|
+            # (= |V_x| in free rolling; a locked wheel at rest is then the pure spring k_x)
+            v_roll = v_abs - v_ext[self.vx_idx]
+            alpha = np.where(R & self.in_contact, 1.0 - np.exp(-np.abs(v_roll) * h / self.sigma), 0.0)
             self.creep_work += float(np.sum(np.abs(self.kx * e * e * alpha)))
             self.anchor = self.anchor + alpha * e
             self._X_old = self.x + u_d

@@ -12,14 +12,18 @@ tyre element is a two-point element of Exudyn:
   :mod:`vbi_exudyn.engine.contact`) and tau; its offset carries the marker's travel (the
   "anchor", so the tread point does not move when the marker moves on), the relaxation creep and
   the sliding (return mapping of :mod:`vbi_exudyn.engine.plasticity` in the contact kernels);
-* the brake is a stiff ``CoordinateSpringDamper`` k_b = BRAKE_STIFFNESS k_x between x_b and tau
-  (a locked wheel: tau moves with the body) whose force is limited to the brake force T_b / R
-  by the same return mapping; it is switched off while the driver does not brake;
+* the parked lock is a stiff ``CoordinateSpringDamper`` k_b = BRAKE_STIFFNESS k_x between x_b and
+  tau (tau moves with the body; also every wheel's lock in the static stage); the service brake
+  is a Coulomb torque with a slip / stick state (:class:`RollingSet`);
 * drive torque and rolling resistance are coordinate loads +-T/R on (x_b, tau), set once per
   step (explicit: the cruise time constant is >> dt).
 
-Creep of the relaxation (offset += (1 - exp(-|V_x| h / sigma)) u) is explicit once per step: its
-rate |V_x| h / sigma is <= 0.2 per step for V <= 30 m/s, h = 1 ms and sigma >= 0.15 m.
+Creep of the relaxation (offset += (1 - exp(-|Omega R| h / sigma)) u) is explicit once per step:
+its rate |Omega R| h / sigma is <= 0.2 per step for V <= 30 m/s, h = 1 ms and sigma >= 0.15 m.  The
+relaxation speed is the rolling speed |Omega R| at which new tread enters the contact patch (the
+stretched-string picture, Pacejka 2012 sec. 7.2.1); Pacejka's |V_x| equals it in free rolling and
+differs only for a locked or spinning wheel: a locked wheel is then a pure spring k_x below the
+friction limit (the parked limit, = the held model) and slides at mu N above it.
 
 Limits: the wheel centre's x is the body's (pitch terms of the spin kinematics neglected); the
 tyre force acts at the contact height like the held tyre (no brake pitch moment in 2D, as in the
@@ -39,13 +43,16 @@ from ._exu import eii
 from .hooks import DISCONTINUOUS_REPEAT
 
 #: brake (lock) spring stiffness per tyre carcass stiffness k_x: the locked wheel's tyre is k_x
-#: in series with k_b, 0.1 % softer than k_x
-BRAKE_STIFFNESS = 1.0e3
+#: in series with k_b, 0.01 % softer than k_x
+BRAKE_STIFFNESS = 1.0e4
 #: stiffness per spin mass [1/s^2] of the decoupled spring holding the unused tread y coordinate
 TREAD_Y_RATE = (2.0 * math.pi * 50.0) ** 2
-#: relative band of the brake / tyre limit (see contact.SLIP_TOL, SLIP_REPEAT_TOL)
-BRAKE_TOL = 1.0e-3
-BRAKE_REPEAT_TOL = 1.0e-2
+#: [m/s] a braked wheel whose rolling speed R Omega is below V_LOCK is locked (its brake is a damper
+#: F_b / V_LOCK); above (1 + LOCK_TOL) V_LOCK it slips with the constant brake force F_b
+V_LOCK = 1.0e-3
+LOCK_TOL = 1.0e-2
+#: relative band of the tyre force limit reported as ``sliding``
+SLIDING_TOL = 1.0e-2
 #: brake states (channel ``vehicle/<v>/brake_state``)
 BRAKE_OFF, BRAKE_ON, BRAKE_LOCKED = 0, 1, 2
 
@@ -143,7 +150,14 @@ def build_rolling(mbs, bv, *, x_contacts0, gravity: float) -> RollingVehicle:
 
 
 class RollingSet:
-    """Drivers, brakes and spin states of all rolling vehicles of one system (runtime)."""
+    """Drivers, brakes and spin states of all rolling vehicles of one system (runtime).
+
+    The service brake is a Coulomb torque on the spin with a slip / stick state per axle
+    (switched on the converged state in PostNewton, the step repeated on a switch, at most two
+    switches per axle and step): *slip* is the constant generalized force -F_b sign(R Omega) on
+    (x_b, tau), *stick* (a locked wheel) a damper c_b = F_b / V_LOCK on R Omega (implicit; a wheel
+    at the brake limit creeps at most V_LOCK); a stuck wheel slips again when |R Omega| exceeds
+    V_LOCK (the damper force would exceed F_b).  The parked lock is the stiff spring k_b."""
 
     def __init__(self, rolling: List[RollingVehicle], contacts, duration: float, dt: float):
         self.vehicles = rolling
@@ -155,29 +169,29 @@ class RollingSet:
         self.n = len(rows)
         self.iv = np.array([r[0] for r in rows], dtype=int)
         self.brake = [r[2].brake for r in rows]
-        self.k_b = np.array([BRAKE_STIFFNESS * r[2].k_x for r in rows])
         self.R = np.array([r[2].radius for r in rows])
-        self.off_b = np.zeros(self.n)
-        self.off_b_c = np.zeros(self.n)
-        self.rate_b = np.zeros(self.n)
-        self.limit_b = np.full(self.n, np.inf)   # brake force limit T_b / R [N] (inf: locked, parked)
-        self.active_b = np.ones(self.n, dtype=bool)
+        self.F_b = np.zeros(self.n)                 # brake force T_b / R [N]
+        self.mode = np.zeros(self.n, dtype=int)     # 0 off, 1 slip, 2 stick (locked)
+        self.sign0 = np.zeros(self.n)               # sign of R Omega at the step start (slip)
+        self.flips = np.zeros(self.n, dtype=int)
+        self.c_sent = np.full(self.n, np.nan)
+        self.active_b = np.ones(self.n, dtype=bool)  # the lock / brake connector is active
         self.state = np.zeros(len(rolling), dtype=int)
         self.onset = [None] * len(rolling)
-        self.loads_sent = np.full((self.n, 2), np.nan)
+        self.loads_sent = np.full(self.n, np.nan)
+        self.drive = np.zeros(self.n)               # drive + rolling-resistance generalized force [N]
         self.t_c = 0.0
         self.started = False
         self.travelled = np.zeros(len(rolling))
-        self.x0 = None
         self.repeats = 0
         self.brake_work = 0.0
+        self.a_ground = lambda t: 0.0
 
-    def finalize(self, mbs, n_ode2: int, ground_x_index: int) -> None:
+    def finalize(self, mbs, n_ode2: int, a_ground) -> None:
         ltg = mbs.systemData.GetNodeLTGODE2
         self.ib = np.array([ltg(self.vehicles[iv].body_node)[0] for iv, _, _ in self.rows], dtype=int)
         self.it = np.array([ltg(ax.tread_node)[0] for _, _, ax in self.rows], dtype=int)
-        self.ground_ax = ground_x_index  # index of the approach ground's x (n_ode2: a fixed ground)
-        # contact rows of the ContactSet belonging to the rolling axles
+        self.a_ground = a_ground
         cs = self.cs
         self.crow = np.array([cs.rolling_row[(iv, ia)] for iv, ia, _ in self.rows], dtype=int)
 
@@ -191,19 +205,20 @@ class RollingSet:
         s = self.spin_speed(v)
         out = np.zeros(len(self.vehicles))
         for k, rv in enumerate(self.vehicles):
-            rows = self.iv == k
-            out[k] = rv.placement.direction * float(np.mean(s[rows]))
+            out[k] = rv.placement.direction * float(np.mean(s[self.iv == k]))
         return out
 
     # -------------------------------------------------------------- per step
-    def pre_step(self, mbs, t: float, q, v, a_ground: float, fn) -> None:
-        """Driver torques, brake onset/limits, loads (t = end of the step)."""
+    def pre_step(self, mbs, t: float, q, v, fn) -> None:
+        """Driver torques, brake onset / force / state, loads (t = end of the step)."""
         h = max(t - self.t_c, 0.0)
         if not self.started:
             self._start(mbs)
+        self.flips.fill(0)
         spd = self.vehicle_speed(v)
         self.travelled += np.abs(spd) * h
         sp = self.spin_speed(v)
+        a_g = None
         for k, rv in enumerate(self.vehicles):
             p = rv.placement
             d = p.driver
@@ -214,8 +229,10 @@ class RollingSet:
                 if d.trigger == "time":
                     if t >= d.time + d.reaction_time - 1e-12:
                         self.onset[k] = d.time + d.reaction_time
-                elif abs(a_ground) > d.threshold:
-                    self.onset[k] = t + d.reaction_time
+                else:
+                    a_g = self.a_ground(self.t_c) if a_g is None else a_g
+                    if abs(a_g) > d.threshold:
+                        self.onset[k] = self.t_c + d.reaction_time
             braking = d.kind == "brake" and self.onset[k] is not None and t >= self.onset[k] - 1e-12
             if d.kind in ("cruise", "in_gear") or (d.kind == "brake" and not braking):
                 tc = d.time_constant if d.kind != "brake" else d.cruise_time_constant
@@ -224,95 +241,109 @@ class RollingSet:
                 if lim is None:
                     lim = 0.3 * M * 9.81 * R0
                 vt = p.target_speed(t, self.travelled[k])
-                rr = sum(ax.f_r * ax.static_load * ax.radius for ax in rv.axles)
+                # rolling-resistance feed-forward, faded out with the target speed (a car held at rest
+                # by the controller needs no drive torque)
+                rr = sum(ax.f_r * ax.static_load * ax.radius * min(1.0, vt / ax.v_rr) for ax in rv.axles)
                 T_drive = float(np.clip(R0 * M * (vt - spd[k]) / tc + rr, -lim, lim))
             if braking:
                 ramp = 1.0 if d.ramp_time <= 0 else min(1.0, (t - self.onset[k]) / d.ramp_time)
                 for c in rows:
                     ax = self.rows[c][2]
                     F = ramp * d.deceleration * M * ax.share
-                    if d.abs and fn is not None:
+                    if d.abs and fn is not None:  # ideal ABS: never more than the tyre can take
                         F = min(F, ax.mu * max(float(fn[self.crow[c]]), 0.0))
-                    self.limit_b[c] = F
-                    if not self.active_b[c]:
-                        self._activate(mbs, c, q)
-                self.state[k] = BRAKE_ON
-            # loads: drive torque shared by static load, rolling resistance against the spin
+                    self.F_b[c] = F
+                    if self.mode[c] == 0:
+                        self.mode[c] = 2 if abs(sp[c]) <= V_LOCK else 1
+                        if self.mode[c] == 2:
+                            self._stick(mbs, c)
+                    if self.mode[c] == 2:
+                        self._set_damping(mbs, c)
+                self.state[k] = max(self.state[k], BRAKE_ON)
             for c in rows:
                 ax = self.rows[c][2]
                 N = float(fn[self.crow[c]]) if fn is not None else ax.static_load
                 rr = ax.f_r * max(N, 0.0) * float(np.clip(sp[c] / ax.v_rr, -1.0, 1.0))
-                Fw = p.direction * T_drive * ax.share / ax.radius - rr
-                self._send_load(mbs, c, Fw)
-        if np.any(self.active_b & (self.rate_b != 0.0)):
-            self.off_b = self.off_b_c + self.rate_b * h
-            for c in np.flatnonzero(self.active_b & (self.rate_b != 0.0)).tolist():
-                mbs.SetObjectParameter(self.brake[c], "offset", float(self.off_b[c]))
+                self.drive[c] = p.direction * T_drive * ax.share / ax.radius - rr
+        self.sign0 = np.where(sp >= 0.0, 1.0, -1.0)
+        self._send_loads(mbs)
 
-    def _send_load(self, mbs, c, Fw) -> None:
-        if Fw != self.loads_sent[c, 0]:
-            mbs.SetLoadParameter(self.rows[c][2].load_body, "load", float(Fw))
-            mbs.SetLoadParameter(self.rows[c][2].load_tread, "load", float(-Fw))
-            self.loads_sent[c, 0] = Fw
+    def _brake_load(self) -> np.ndarray:
+        return np.where(self.mode == 1, -self.F_b * self.sign0, 0.0)
+
+    def _send_loads(self, mbs) -> None:
+        Fw = self.drive + self._brake_load()
+        for c in np.flatnonzero(Fw != self.loads_sent).tolist():
+            mbs.SetLoadParameter(self.rows[c][2].load_body, "load", float(Fw[c]))
+            mbs.SetLoadParameter(self.rows[c][2].load_tread, "load", float(-Fw[c]))
+            self.loads_sent[c] = Fw[c]
 
     def _start(self, mbs) -> None:
-        """First step: release the static lock of every wheel that is not parked."""
+        """First step: release the static lock of every wheel that is not parked; the brake
+        connectors of braking drivers become dampers (stiffness 0)."""
         self.started = True
         for c, (iv, ia, ax) in enumerate(self.rows):
-            if self.vehicles[iv].placement.driver.kind != "parked":
+            kind = self.vehicles[iv].placement.driver.kind
+            if kind != "parked":
                 mbs.SetObjectParameter(self.brake[c], "activeConnector", False)
                 self.active_b[c] = False
+                if kind == "brake":
+                    mbs.SetObjectParameter(self.brake[c], "stiffness", 0.0)
 
-    def _activate(self, mbs, c, q) -> None:
-        """Apply the brake of row c without a force jump: its offset is the current x_b - tau."""
-        o = float(q[self.it[c]] - q[self.ib[c]])
-        self.off_b[c] = self.off_b_c[c] = o
-        self.rate_b[c] = 0.0
-        mbs.SetObjectParameter(self.brake[c], "offset", o)
+    def _set_damping(self, mbs, c) -> None:
+        cb = self.F_b[c] / V_LOCK
+        if cb != self.c_sent[c]:
+            mbs.SetObjectParameter(self.brake[c], "damping", float(cb))
+            self.c_sent[c] = cb
+
+    def _stick(self, mbs, c) -> None:
+        self.mode[c] = 2
+        self._set_damping(mbs, c)
         mbs.SetObjectParameter(self.brake[c], "activeConnector", True)
         self.active_b[c] = True
 
-    def brake_force(self, q) -> np.ndarray:
-        """Brake spring force k_b (tau - x_b - offset) [N] (connector convention)."""
-        return np.where(self.active_b, self.k_b * (q[self.it] - q[self.ib] - self.off_b), 0.0)
+    def _slip(self, mbs, c, sign) -> None:
+        self.mode[c] = 1
+        self.sign0[c] = sign
+        mbs.SetObjectParameter(self.brake[c], "activeConnector", False)
+        self.active_b[c] = False
 
-    def post_newton(self, mbs, q) -> float:
-        """Return mapping of the brake force |f_b| <= T_b / R (the contact kernels' tyre return
-        mapping with the brake limit as 'mu N')."""
-        if not self.active_b.any() or not np.isfinite(self.limit_b[self.active_b]).any():
+    def post_newton(self, mbs, v) -> float:
+        """Slip -> stick when R Omega reached zero within the step; stick -> slip when the locked
+        wheel's damper would carry more than F_b. DISCONTINUOUS_REPEAT on a switch."""
+        if not np.any(self.mode > 0):
             return 0.0
-        from . import contact_kernels as ck
-
-        f = self.brake_force(q)
-        par = np.zeros((self.n, 10))
-        par[:, ck.KX] = self.k_b
-        par[:, ck.MU] = np.where(np.isfinite(self.limit_b), 1.0, np.inf)
-        lim = np.where(np.isfinite(self.limit_b), self.limit_b, 0.0)
-        new, moved, _, repeat = ck.tyre_return_mapping(f, lim, par, self.off_b, self.off_b_c, self.active_b,
-                                                       BRAKE_TOL, BRAKE_REPEAT_TOL)
-        if not moved.any():
+        sp = self.spin_speed(v)
+        switched = False
+        for c in np.flatnonzero(self.mode > 0).tolist():
+            if self.flips[c] >= 2:
+                continue
+            if self.mode[c] == 1 and sp[c] * self.sign0[c] <= V_LOCK:
+                self._stick(mbs, c)
+            elif self.mode[c] == 2 and abs(sp[c]) > (1.0 + LOCK_TOL) * V_LOCK:
+                self._slip(mbs, c, 1.0 if sp[c] > 0 else -1.0)
+            else:
+                continue
+            self.flips[c] += 1
+            switched = True
+        if not switched:
             return 0.0
-        self.off_b[moved] = new[moved]
-        for c in np.flatnonzero(moved).tolist():
-            mbs.SetObjectParameter(self.brake[c], "offset", float(self.off_b[c]))
-        if repeat:
-            self.repeats += 1
-            return DISCONTINUOUS_REPEAT
-        return 0.0
+        self._send_loads(mbs)
+        self.repeats += 1
+        return DISCONTINUOUS_REPEAT
 
-    def commit(self, t: float, q) -> None:
+    def commit(self, t: float, v) -> None:
         h = t - self.t_c
-        if h > 0:
-            f = self.brake_force(q)
-            slid = self.active_b & (self.off_b != self.off_b_c)
-            self.brake_work += float(np.sum(np.abs(f[slid] * (self.off_b[slid] - self.off_b_c[slid]))))
-            self.rate_b = np.where(slid, (self.off_b - self.off_b_c) / h, 0.0)
-        self.off_b_c = self.off_b.copy()
+        if h > 0 and np.any(self.mode > 0):
+            sp = self.spin_speed(v)
+            P = np.where(self.mode == 1, self.F_b * np.abs(sp),
+                         np.where(self.mode == 2, self.F_b / V_LOCK * sp * sp, 0.0))
+            self.brake_work += float(P.sum() * h)
         self.t_c = float(t)
         for k in range(len(self.vehicles)):
             rows = self.iv == k
             if self.state[k] != BRAKE_OFF:
-                self.state[k] = BRAKE_LOCKED if np.all(self.rate_b[rows] == 0.0) and np.all(self.active_b[rows]) else BRAKE_ON
+                self.state[k] = BRAKE_LOCKED if np.all(self.mode[rows] == 2) else BRAKE_ON
 
     def warn_unfired(self) -> None:
         for k, rv in enumerate(self.vehicles):
@@ -345,24 +376,39 @@ def make_set(mbs, rolling, contacts, scenario, sub, n_ode2: int):
     if not any(r is not None for r in rolling):
         return None
     rs = RollingSet([r for r in rolling if r is not None], contacts, scenario.duration, scenario.dt)
-    g0 = sub.support_ground[0]
-    gx = list(mbs.systemData.GetNodeLTGODE2(g0.node))[0] if g0.drive_x >= 0 else n_ode2
-    rs.finalize(mbs, n_ode2, gx)
+    rs.finalize(mbs, n_ode2, ground_acceleration(scenario))
     return rs
+
+
+def ground_acceleration(scenario):
+    """Longitudinal ground acceleration a(t) [m/s^2] seen by a brake trigger: the first excitation
+    group with a longitudinal record (its delay applied), else the second difference of the
+    prescribed ground displacement u_x(t), else zero."""
+    ex = scenario.excitation
+    if ex is not None:
+        for grp in ex.groups.values():
+            if grp.longitudinal is not None:
+                rec, d = grp.longitudinal, float(grp.delay)
+                return lambda t: float(rec.at(np.array([t - d])).acc[0]) if t >= d else 0.0
+    gd = scenario.ground_displacement
+    if gd is not None and gd[0] is not None:
+        u, e = gd[0], scenario.dt
+
+        def acc(t):
+            return float((u(t + e) - 2.0 * u(t) + u(max(t - e, 0.0))) / e ** 2) if t >= e else 0.0
+        return acc
+    return lambda t: 0.0
 
 
 def install(rs, hooks, sdata) -> None:
     """Register the driver / brake hooks (before the contact placement of the same step)."""
 
     def pre(mbs_, t):
-        q = hooks.q_ext(mbs_)
-        v = np.append(sdata.GetODE2Coordinates_t(), 0.0)
-        a = np.append(sdata.GetODE2Coordinates_tt(), 0.0)
-        rs.pre_step(mbs_, t, q, v, float(a[rs.ground_ax]), rs.cs._fn_last)
+        rs.pre_step(mbs_, t, hooks.q_ext(mbs_), np.append(sdata.GetODE2Coordinates_t(), 0.0), rs.cs._fn_last)
 
     hooks.pre_step.append(pre)
-    hooks.post_newton.append(lambda mbs_, t: rs.post_newton(mbs_, hooks.q_ext(mbs_)))
-    hooks.post_step.append(lambda mbs_, t: rs.commit(t, hooks.q_ext(mbs_)))
+    hooks.post_newton.append(lambda mbs_, t: rs.post_newton(mbs_, np.append(sdata.GetODE2Coordinates_t(), 0.0)))
+    hooks.post_step.append(lambda mbs_, t: rs.commit(t, np.append(sdata.GetODE2Coordinates_t(), 0.0)))
 
 
 def add_channels(rec, rs, mbs) -> None:
@@ -384,7 +430,7 @@ def add_channels(rec, rs, mbs) -> None:
         F = np.where(on, -f, 0.0)                        # tyre force on the vehicle along +x [N]
         fn = cs._fn_last if cs._fn_last is not None else cs.forces(q, v)[0]
         lim = cs.mu_x[crow] * np.maximum(fn[crow], 0.0)
-        sliding = (on & (np.abs(F) >= lim * (1.0 - 10 * BRAKE_TOL))).astype(float)
+        sliding = (on & (np.abs(F) >= lim * (1.0 - SLIDING_TOL))).astype(float)
         spin = rs.spin_speed(v)                           # R Omega [m/s]
         vx = cs.vx[crow]
         slip = (spin - vx) / np.maximum(np.abs(vx), [ax.v_rr for _, _, ax in rs.rows])

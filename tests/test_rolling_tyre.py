@@ -271,3 +271,33 @@ def test_ground_acceleration_trigger_brakes_after_the_reaction_time():
     assert onset == pytest.approx(t_fire + 0.3, abs=1.5e-3)  # the trigger is checked once per step
     assert res["vehicle/car/brake_state"][res.time < onset - 2e-3].max() == 0
     assert res["vehicle/car/brake_state"][-1] > 0
+
+
+def _balance(res):
+    e = {k.split("/", 1)[1]: res[k] for k in res.channels if k.startswith("energy/")}
+    scale = max(np.max(np.abs(e["input"])), np.max(np.abs(e["kinetic"])))
+    return np.max(np.abs(e["balance_error"])) / scale, e
+
+
+def test_energy_balance_closes_with_braking_and_sliding_tyres():
+    """Braking from 20 m/s to rest (spin-down with the brake slipping, then locked wheels sliding
+    at mu N) on the rigid deck: the balance error stays below 2 % of the largest of |input| and
+    |kinetic| (measured 0.3 %); the vehicle's kinetic energy ends in the tyre term (sliding)."""
+    res = _brake(energy=True, duration=3.5)
+    err, e = _balance(res)
+    print("energy braking", err, res.meta["rolling"])
+    assert err < 0.02
+    assert e["tyres"][-1] > 0.8 * 0.5 * half_car().total_mass * 20.0 ** 2
+
+
+def test_energy_balance_closes_with_a_parked_vehicle_sliding_on_a_shaken_deck():
+    """Parked (locked wheels) on a flexible span shaken at 1.0 g (2 Hz sine) > mu g: the tyres
+    slide; balance error below 2 % of the peak input (measured 0.2 %)."""
+    A, w = 1.0 * G / (2 * np.pi * 2.0) ** 2, 2 * np.pi * 2.0
+    ux = lambda t: A * (1.0 - np.cos(w * np.asarray(t, dtype=float)))  # noqa: E731
+    res = vx.simulate(scenario(vehicle=half_car(), driver=Parked(), position=12.0, length=30.0, deck=FLEX,
+                               damping_ratio=0.02, ux=ux, duration=1.5, energy=True))
+    assert res["vehicle/hc/axle1/sliding"].max() == 1.0
+    err, e = _balance(res)
+    print("energy parked sliding", err)
+    assert err < 0.02

@@ -256,8 +256,8 @@ class ContactSet:
                 markerNumbers=[m0, roll.tread_marker], stiffness=[roll.k_x, 0.0, 0.0], damping=[0.0, 0.0, 0.0],
                 offset=[0.0, 0.0, 0.0], activeConnector=False,
                 visualization=eii.VObjectConnectorCartesianSpringDamper(show=False))))
-        # (marker, connector, x connector of a rolling tyre or -1; the explicit force is in the offset)
-        return (int(m0), int(c), cx)
+        # (marker, connector, load: none (the explicit force is in the offset), x connector of a rolling tyre or -1)
+        return (int(m0), int(c), -1, cx)
 
     # ------------------------------------------------------------------ after Assemble
     def finalize(self, mbs, n_ode2: int) -> None:
@@ -397,18 +397,18 @@ class ContactSet:
                 raise RuntimeError(f"{self.names[c]}: no connector prepared at location {lc} (x = {x[c]:.3f} m)")
             if self.active_conn[c] is not None:
                 set_obj(self.active_conn[c][1], "activeConnector", False)
-                if self.active_conn[c][2] >= 0:
-                    set_obj(self.active_conn[c][2], "activeConnector", False)
+                if self.active_conn[c][3] >= 0:
+                    set_obj(self.active_conn[c][3], "activeConnector", False)
             self.active_conn[c] = table[lc]
             self._marker_of[c] = table[lc][0]
             self._conn_of[c] = table[lc][1]
-            self._connx_of[c] = table[lc][2]
+            self._connx_of[c] = table[lc][3]
             self.location[c] = lc
             self._off_sent[c] = np.nan
             if self.in_contact[c]:
                 set_obj(self.active_conn[c][1], "activeConnector", True)
-                if table[lc][2] >= 0:
-                    set_obj(table[lc][2], "activeConnector", True)
+                if table[lc][3] >= 0:
+                    set_obj(table[lc][3], "activeConnector", True)
             if lc < 0:
                 self.idx_y[c] = self.ground_y[lc]
                 self.idx_x[c] = self.ground_x[lc]
@@ -549,8 +549,8 @@ class ContactSet:
             self.flips[c] += 1
             self.in_contact[c] = bool(land[c])
             mbs.SetObjectParameter(self.active_conn[c][1], "activeConnector", bool(land[c]))
-            if self.active_conn[c][2] >= 0:
-                mbs.SetObjectParameter(self.active_conn[c][2], "activeConnector", bool(land[c]))
+            if self.active_conn[c][3] >= 0:
+                mbs.SetObjectParameter(self.active_conn[c][3], "activeConnector", bool(land[c]))
         self.lift_events += int(lift.sum())
         self.switches += int(lift.sum() + land.sum())
         if self.has_explicit:  # the explicit force of a landing wheel enters its offset

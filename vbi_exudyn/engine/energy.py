@@ -597,6 +597,11 @@ def planar_layout(model):
     items.append(work("suspensions", "suspensions", suspensions))
     if cs is not None:
         items += _planar_tyres(cs)
+    if getattr(model, "_rolling", None) is not None:  # rolling tyres (issue 13): spin torques and brakes
+        from .rolling import energy_items
+        r_items, r_excl = energy_items(model)
+        items += r_items
+        excl.update(r_excl)
     if forces is not None:
         items.append(_planar_loads(forces, deck))
     return items, excl
@@ -626,10 +631,10 @@ def _planar_tyres(cs):
         fy = -(cs.ky * comp - cs.cy * vrel_y - cs.extra[:, 1])
         rate_y = vrel_y - cs.vx * ((cs.dS * q[cs.idx_y]).sum(1) + cs.r_slope)
         # longitudinal: stretch against the anchor on the road or the deck
-        xv = cs.vx_ref + q[cs.vx_idx] + cs.lever * (co - 1.0)
+        xv = cs.vx_ref + q[cs.vx_idx] + np.where(cs.rolling, 0.0, cs.lever * (co - 1.0))  # rolling: the tread node
         xd = np.where(road, q[cs.idx_x[:, 0]], cs.x + (S * q[cs.idx_x]).sum(1))
         dx = xv - xd - (np.where(road, cs.x, 0.0) + cs.gap_offset + cs.slip)
-        vrel_x = v[cs.vx_idx] - cs.lever * s * wth - (S * v[cs.idx_x]).sum(1)
+        vrel_x = v[cs.vx_idx] - np.where(cs.rolling, 0.0, cs.lever * s * wth) - (S * v[cs.idx_x]).sum(1)
         fx = cs.kx * dx + cs.cx * vrel_x + cs.extra[:, 0]
         rate_x = vrel_x - cs.vx
         st = np.where(on, 0.5 * cs.ky * comp**2 + 0.5 * cs.kx * dx**2, 0.0)
@@ -647,15 +652,27 @@ def _planar_tyres(cs):
         ay = np.where(road, q[idx_y[:, 0]], np.einsum("ij,ij->i", S, q[idx_y])) + r
         return np.stack([ax, ay], axis=1)
 
+    held = ~cs.rolling[:, None]
+
     def fold_travel(a, cur, prev, c, p):
         qm = 0.5 * (c["q"] + p["q"])
         dA = anchor(qm, cur[3]) - anchor(qm, prev[3])
-        return a - 0.5 * float(np.sum((cur[0] + prev[0]) * dA))
+        return a - 0.5 * float(np.sum(((cur[0] + prev[0]) * dA)[held[:, 0]]))
 
-    return [stored("tyres", "tyres", lambda c: tyres(c)[1]),
-            power("tyre_damping", "tyres", lambda c: tyres(c)[2]),
-            Item("tyre_sliding", "tyres", tyres, lambda a, cur, prev, c, p: a + float(cur[0][:, 0] @ (cur[4] - prev[4]))),
-            Item("input_travel", "input_travel", tyres, fold_travel)]
+    def fold_creep(a, cur, prev, c, p):
+        """Rolling tyres: the anchor of the tread spring moves by the relaxation creep only (the
+        marker's travel is compensated in the offset): its work is the tyre's slip dissipation."""
+        qm = 0.5 * (c["q"] + p["q"])
+        dA = anchor(qm, cur[3]) - anchor(qm, prev[3])
+        return a + 0.5 * float(np.sum(((cur[0] + prev[0]) * dA)[~held[:, 0]]))
+
+    items = [stored("tyres", "tyres", lambda c: tyres(c)[1]),
+             power("tyre_damping", "tyres", lambda c: tyres(c)[2]),
+             Item("tyre_sliding", "tyres", tyres, lambda a, cur, prev, c, p: a + float(cur[0][:, 0] @ (cur[4] - prev[4]))),
+             Item("input_travel", "input_travel", tyres, fold_travel)]
+    if cs.rolling.any():
+        items.append(Item("tyre_creep", "tyres", tyres, fold_creep))
+    return items
 
 
 def _planar_loads(fs, deck):

@@ -176,6 +176,7 @@ class RollingSet:
         self.flips = np.zeros(self.n, dtype=int)
         self.c_sent = np.full(self.n, np.nan)
         self.active_b = np.ones(self.n, dtype=bool)  # the lock / brake connector is active
+        self.k_on = np.array([BRAKE_STIFFNESS * r[2].k_x for r in rows])  # its stiffness (parked / static lock)
         self.state = np.zeros(len(rolling), dtype=int)
         self.onset = [None] * len(rolling)
         self.loads_sent = np.full(self.n, np.nan)
@@ -289,6 +290,7 @@ class RollingSet:
                 self.active_b[c] = False
                 if kind == "brake":
                     mbs.SetObjectParameter(self.brake[c], "stiffness", 0.0)
+                    self.k_on[c] = 0.0
 
     def _set_damping(self, mbs, c) -> None:
         cb = self.F_b[c] / V_LOCK
@@ -452,3 +454,38 @@ def meta(rs) -> dict:
     return {"brake_onset": {rv.placement.vehicle.name: rs.onset[k] for k, rv in enumerate(rs.vehicles)},
             "brake_repeats": int(rs.repeats), "brake_work_J": float(rs.brake_work),
             "creep_work_J": float(rs.cs.creep_work)}
+
+
+def energy_items(model):
+    """Energy items of the rolling tyres (:func:`vbi_exudyn.engine.energy.planar_layout`): the work of
+    the drive / rolling-resistance / brake-slip generalized forces on the spin (``input_loads``:
+    the engine's input minus rolling resistance and sliding-brake dissipation) and the work
+    absorbed by the lock / brake connectors (``tyres``). Returns (items, loads to keep out of
+    the gravity potential)."""
+    from .energy import Item
+
+    rs = model._rolling
+    if rs is None:
+        return [], set()
+    excl = {ax.load_body for _, _, ax in rs.rows} | {ax.load_tread for _, _, ax in rs.rows}
+
+    def torques(ctx):
+        q = ctx["q"]
+        return q[rs.ib] - q[rs.it], np.nan_to_num(rs.loads_sent.copy())
+
+    def fold_torques(a, cur, prev, c, p):  # the loads are held over the step
+        return a + float(cur[1] @ (cur[0] - prev[0]))
+
+    def lock(ctx):
+        q, v = ctx["q"], ctx["v"]
+        u = q[rs.it] - q[rs.ib]
+        c_b = np.where(rs.mode == 2, np.nan_to_num(rs.c_sent), 0.0)
+        f = np.where(rs.active_b, rs.k_on * u + c_b * (v[rs.it] - v[rs.ib]), 0.0)
+        return u, f
+
+    def fold_lock(a, cur, prev, c, p):
+        # the brake connectors' offsets stay 0 (slip and stick are load / damper states)
+        return a + 0.5 * float((cur[1] + prev[1]) @ (cur[0] - prev[0]))
+
+    return [Item("wheel_torques", "input_loads", torques, fold_torques),
+            Item("wheel_brakes", "tyres", lock, fold_lock)], excl

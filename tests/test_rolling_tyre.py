@@ -301,3 +301,80 @@ def test_energy_balance_closes_with_a_parked_vehicle_sliding_on_a_shaken_deck():
     err, e = _balance(res)
     print("energy parked sliding", err)
     assert err < 0.02
+
+
+# ------------------------------------------------------------------ moving-load validations with cruise drivers
+def _cruising(sc, tyre=None):
+    """The scenario with every vehicle driven by Cruise at its (constant) profile speed."""
+    import dataclasses
+
+    vs = tuple(dataclasses.replace(p, tyre=tyre or RollingTyre.truck(), driver=Cruise()) for p in sc.vehicles)
+    return sc.replace(vehicles=vs)
+
+
+@pytest.mark.parametrize("contact", ["unilateral", "bilateral"])
+@pytest.mark.parametrize("cv", [0.0, 2.0e4])
+def test_yang_yau_with_cruise(contact, cv):
+    """tests/test_moving_load_benchmarks.py's Yang-Yau sprung mass, driven by Cruise: peak midspan
+    deflection within 1 %, peak vehicle acceleration within 3 % of the modal reference (the same
+    tolerances as the held benchmark), speed within 0.01 m/s of the target."""
+    from reference.vbi_modal import sprung_mass_modal
+    from vbi_exudyn.model_script import build_from_script
+
+    L, EI, M = 25.0, 2.87e9 * 2.9, 2303.0
+    sc, p = build_from_script("models/benchmarks/yang_yau.py", {"contact": contact, "cv": cv, "elements": 20})
+    res = vx.simulate(_cruising(sc))
+    v = p["speed_kmh"] / 3.6
+    ref = sprung_mass_modal(L, EI, M, p["Mv"], p["kv"], cv, v, t_end=L / v, dt_out=1e-3, n_modes=20, g=9.81)
+    print("yang-yau cruise", res["deck/x=12.5/uy"].min() / ref["beam_deflection"].min() - 1)
+    assert res["deck/x=12.5/uy"].min() == pytest.approx(ref["beam_deflection"].min(), rel=0.01)
+    acc = res["vehicle/sprung_mass/body/ay"]
+    assert np.abs(acc).max() == pytest.approx(np.abs(ref["vehicle_acceleration"]).max(), rel=0.03)
+    assert np.max(np.abs(res["vehicle/sprung_mass/speed"] - v)) < 0.01
+
+
+def test_quarter_car_on_a_sinusoidal_road_with_cruise_matches_the_transfer_function():
+    """tests/test_liftoff_and_road.py's quarter car on r = a sin(2 pi x / lam) (rigid approach
+    road), driven by Cruise: steady body acceleration amplitude vs the 2-DOF frequency response
+    within 1 % (the roughness is read at the wheel's actual position)."""
+    ms, ks, cs, mu, kt, ct = 400.0, 2.5e4, 1.5e3, 45.0, 2.0e5, 400.0
+    car_ = vx.quarter_car(name="qc", body_mass=ms, k_suspension=ks, c_suspension=cs, unsprung_mass=mu, k_tyre=kt,
+                          c_tyre=ct)
+    a, lam, v = 0.005, 10.0, 15.0
+    x = np.arange(-400.0, 1.0, 0.02)
+    road = vx.RoughnessProfile(x=x, r=a * np.sin(2 * np.pi * x / lam), source="sine", interpolation="cubic")
+    pl = vx.VehiclePlacement(vehicle=car_, entry_time=20.0, speed=vx.SpeedProfile.constant(v), driver=Cruise(),
+                             tyre=RollingTyre.car())
+    sc = vx.Scenario(deck=vx.DeckSpec(spans=(25.0,), elements_per_span=5, **FLEX), vehicles=(pl,), duration=12.0,
+                     dt=1e-3, roughness=road, deck_self_weight=False)
+    res = vx.simulate(sc)
+    w = 2 * np.pi * v / lam
+    Mm = np.diag([ms, mu])
+    K = np.array([[ks, -ks], [-ks, ks + kt]])
+    C = np.array([[cs, -cs], [-cs, cs + ct]])
+    X = np.linalg.solve(-w**2 * Mm + 1j * w * C + K, np.array([0.0, kt + 1j * w * ct]) * a)
+    ay = res["vehicle/qc/body/ay"]
+    steady = res.time > 8.0
+    print("road tf cruise", 0.5 * np.ptp(ay[steady]) / abs(w**2 * X[0]) - 1)
+    assert 0.5 * np.ptp(ay[steady]) == pytest.approx(abs(w**2 * X[0]), rel=0.01)
+
+
+def test_lift_off_with_a_cruise_driver_at_rest():
+    """tests/test_liftoff_and_road.py's light vehicle under 0.3 g vertical shaking, held at rest by
+    Cruise (target 0): it lifts off and lands repeatedly, contact never tensile, the run completes."""
+    from reference.ground import ramped_sine_displacement
+
+    car_ = vx.sprung_mass(name="light", mass=100.0, k=2e5, c=300.0)
+    pl = vx.VehiclePlacement(vehicle=car_, position=12.5, driver=Cruise(), tyre=RollingTyre.car())
+    sc = vx.Scenario(deck=vx.DeckSpec(spans=(25.0,), elements_per_span=20, damping_ratio=0.02, **FLEX),
+                     vehicles=(pl,), duration=2.0, dt=1e-3,
+                     ground_displacement=(None, ramped_sine_displacement(0.3 * G, 4.0, 0.5)))
+    res = vx.simulate(sc)
+    assert res.complete
+    lift = res["vehicle/light/axle1/lift_off"]
+    f = res["vehicle/light/axle1/contact_force"]
+    assert np.sum(lift > 0) > 50
+    assert len(np.flatnonzero((lift[1:] == 0) & (lift[:-1] == 1))) >= 2
+    assert f.min() >= -1e-6 * 100.0 * G
+    assert np.all(f[lift > 0] == 0.0)
+    assert np.all(res["vehicle/light/axle1/longitudinal_force"][lift > 0] == 0.0)

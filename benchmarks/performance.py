@@ -91,8 +91,12 @@ def _vbi_case(kind, n_vehicles, elements_per_span, duration, dt, q):
 
     gm = default_record("horizontal")
     deck = default_viaduct(elements_per_span=elements_per_span)
+    # "cruise" in the case name: issue 13's rolling tyres with cruise drivers (class default tyre); else held
+    from vbi_exudyn.specs.drivers import Cruise
+
+    drive = {"driver": Cruise()} if "cruise" in kind else {}
     cars = tuple(vx.VehiclePlacement(vehicle=default_half_car(f"truck{i + 1}"), entry_time=1.5 * i,
-                                     speed=vx.SpeedProfile.constant(60 / 3.6)) for i in range(n_vehicles))
+                                     speed=vx.SpeedProfile.constant(60 / 3.6), **drive) for i in range(n_vehicles))
     sc = vx.Scenario(deck=deck, vehicles=cars, duration=duration, dt=dt,
                      excitation=vx.Excitation.uniform(longitudinal=gm), name=kind)
     t0, c0 = time.perf_counter(), time.process_time()
@@ -199,6 +203,10 @@ def main(argv=None):
     ref = run(_vbi_case, "VBI 10 vehicles dt=0.001", 10, 10, T, 1e-3)
     ref["ratio"] = f"{ref['sim'] / ref['run']:.2f} sim s / wall s"
     rows.append(ref)
+    roll = run(_vbi_case, "VBI 10 vehicles cruise dt=0.001", 10, 10, T, 1e-3)
+    roll["ratio"] = (f"{roll['sim'] / roll['run']:.2f} sim s / wall s, {roll['run'] / max(roll['steps'], 1) / (ref['run'] / max(ref['steps'], 1)):.2f} x "
+                     "the held tyre's ms/step")
+    rows.append(roll)
     rows.append(run(_call_census, 10, T, 1e-3))
     nv = [0, 5, 10, 20]
     tv = []

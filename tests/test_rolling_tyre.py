@@ -196,6 +196,11 @@ def test_cruise_holds_the_target_speed_over_a_flexible_span():
                                deck=FLEX, duration=1.2))
     assert np.max(np.abs(res["vehicle/hc/speed"] - 20.0)) < 0.01
     assert res.complete
+    from vbi_exudyn.schema import pattern_of
+
+    rolling = [k for k in res.channels if k.split("/")[-1] in ("slip", "spin_rate", "longitudinal_force", "sliding",
+                                                                 "speed", "brake_state")]
+    assert len(rolling) == 2 * 4 + 2 and all(pattern_of(k) is not None for k in rolling)
 
 
 def test_start_up_and_stop_run_without_solver_failure():

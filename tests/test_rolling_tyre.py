@@ -1,4 +1,6 @@
-"""Rolling tyres and drivers (planar, issue 13) against independent references.
+"""Rolling tyres and drivers (planar, issue 13) against independent references (closed-form 2-DOF
+state space, beam statics, mu g kinematics, the modal Yang-Yau solution, the quarter-car transfer
+function, the energy balance).
 
 Model: vbi_exudyn.specs.drivers / vbi_exudyn.engine.rolling (slip-velocity tyre with relaxation,
 Pacejka 2012 sec. 7.2).  Scenarios are built by :func:`scenario` only (one place to migrate).
@@ -81,9 +83,9 @@ def _rolling_case(ux, vdeck_fn, excitation=None, duration=2.0):
 
 def test_free_rolling_on_a_rigid_deck_shaken_by_a_sine_vs_2dof():
     """Rigid deck, u = A (1 - cos w t) (2 Hz, 0.15 g), coasting at 15 m/s: tyre force vs the
-    closed-form 2-DOF (measured max error 0.4 % of the peak force); its dynamic part is the spin
-    inertia m_w a_deck (no relaxation lag at 2 Hz: measured within 2 % of the peak) and its mean the
-    rolling resistance (0.1 %)."""
+    closed-form 2-DOF (measured max error 0.74 % of the peak force, tol 2 %); its dynamic part is the
+    spin inertia M m_w / (M + m_w) a_deck (no relaxation lag at 2 Hz: measured 0.46 %, tol 2 %) and its
+    mean the body's share of the rolling resistance (measured 0.01 %, tol 1 %)."""
     A, w = 0.15 * G / (2 * np.pi * 2.0) ** 2, 2 * np.pi * 2.0
     ux = lambda t: A * (1.0 - np.cos(w * np.asarray(t, dtype=float)))  # noqa: E731
     t, F, ref, m_w, F_rr, res = _rolling_case(ux, lambda r: A * w * np.sin(w * r.time))
@@ -102,7 +104,8 @@ def test_free_rolling_on_a_rigid_deck_shaken_by_a_sine_vs_2dof():
 
 def test_free_rolling_under_a_record_vs_2dof():
     """The built-in record (0.3 of it, 3 s) on the rigid deck: tyre force vs the 2-DOF driven by the
-    recorded ground velocity (measured max error 0.6 % of the peak)."""
+    recorded ground velocity (measured max error 1.2 % of the peak, tol 2 %: the explicit creep and
+    the variation of |V| with the deck velocity, which the linear reference leaves out)."""
     rec = default_record("horizontal").trimmed(0.0, 3.0).scaled(0.3)
     ex = vx.Excitation.uniform(longitudinal=rec)
 
@@ -118,7 +121,8 @@ def test_free_rolling_under_a_record_vs_2dof():
 
 def test_parked_reproduces_the_held_parked_vehicle():
     """Locked wheels (Parked) = the held tyre with k_longitudinal = C_kappa / sigma_kappa: body
-    acceleration under a 2 Hz sine (0.15 g) within 1 % of the peak (measured 0.1 %)."""
+    acceleration under a 2 Hz sine (0.15 g) within 1 % of the peak (measured 0.11 %: the lock
+    spring k_b = 1e4 k_x in series)."""
     tyre = RollingTyre.car()
     k_x = tyre.slip_stiffness(1300.0 * G) / tyre.sigma_kappa
     A, w = 0.15 * G / (2 * np.pi * 2.0) ** 2, 2 * np.pi * 2.0
@@ -139,8 +143,8 @@ def _brake(V=20.0, deck=RIGID, length=80.0, duration=3.5, damping_ratio=0.0, dri
 
 def test_braking_locked_wheels_decelerate_at_mu_g_and_stop_in_v2_over_2mug():
     """Brake demand 9 m/s^2 > mu g: the wheels lock and slide at mu N. Deceleration while
-    sliding = mu g (measured 0.02 %), stopping distance from the sliding onset = V1^2/(2 mu g)
-    (measured 0.1 %); tolerance 1 %."""
+    sliding = mu g (measured 0.03 %), stopping distance from the sliding onset = V1^2/(2 mu g)
+    (measured 0.02 %); tolerance 1 %."""
     res = _brake()
     t = res.time
     sl = (res["vehicle/hc/axle1/sliding"] > 0) & (res["vehicle/hc/axle2/sliding"] > 0)
@@ -191,7 +195,7 @@ def test_vehicle_braked_to_rest_loads_the_deck_where_it_stands():
 
 def test_cruise_holds_the_target_speed_over_a_flexible_span():
     """Cruise (time constant 1 s) at 20 m/s over a flexible 30 m span: the speed stays within
-    0.01 m/s of the target (measured 3e-4 m/s)."""
+    0.01 m/s of the target."""
     res = vx.simulate(scenario(vehicle=half_car(), driver=Cruise(), speed=20.0, position=4.0, length=30.0,
                                deck=FLEX, duration=1.2))
     assert np.max(np.abs(res["vehicle/hc/speed"] - 20.0)) < 0.01
@@ -287,17 +291,17 @@ def _balance(res):
 def test_energy_balance_closes_with_braking_and_sliding_tyres():
     """Braking from 20 m/s to rest (spin-down with the brake slipping, then locked wheels sliding
     at mu N) on the rigid deck: the balance error stays below 2 % of the largest of |input| and
-    |kinetic| (measured 0.3 %); the vehicle's kinetic energy ends in the tyre term (sliding)."""
+    |kinetic| (measured 0.044 %, tol 0.2 %); the vehicle's kinetic energy ends in the tyre term."""
     res = _brake(energy=True, duration=3.5)
     err, e = _balance(res)
     print("energy braking", err, res.meta["rolling"])
-    assert err < 0.02
+    assert err < 0.002
     assert e["tyres"][-1] > 0.8 * 0.5 * half_car().total_mass * 20.0 ** 2
 
 
 def test_energy_balance_closes_with_a_parked_vehicle_sliding_on_a_shaken_deck():
     """Parked (locked wheels) on a flexible span shaken at 1.0 g (2 Hz sine) > mu g: the tyres
-    slide; balance error below 2 % of the peak input (measured 0.2 %)."""
+    slide; balance error below 0.05 % of the peak input (measured 0.005 %; the issue's bound is 2 %)."""
     A, w = 1.0 * G / (2 * np.pi * 2.0) ** 2, 2 * np.pi * 2.0
     ux = lambda t: A * (1.0 - np.cos(w * np.asarray(t, dtype=float)))  # noqa: E731
     res = vx.simulate(scenario(vehicle=half_car(), driver=Parked(), position=12.0, length=30.0, deck=FLEX,
@@ -305,7 +309,7 @@ def test_energy_balance_closes_with_a_parked_vehicle_sliding_on_a_shaken_deck():
     assert res["vehicle/hc/axle1/sliding"].max() == 1.0
     err, e = _balance(res)
     print("energy parked sliding", err)
-    assert err < 0.02
+    assert err < 5e-4
 
 
 # ------------------------------------------------------------------ moving-load validations with cruise drivers
@@ -321,8 +325,8 @@ def _cruising(sc, tyre=None):
 @pytest.mark.parametrize("cv", [0.0, 2.0e4])
 def test_yang_yau_with_cruise(contact, cv):
     """tests/test_moving_load_benchmarks.py's Yang-Yau sprung mass, driven by Cruise: peak midspan
-    deflection within 1 %, peak vehicle acceleration within 3 % of the modal reference (the same
-    tolerances as the held benchmark), speed within 0.01 m/s of the target."""
+    deflection within 1 % (measured 0.02 %), peak vehicle acceleration within 3 % of the modal
+    reference (the same tolerances as the held benchmark), speed within 0.01 m/s of the target."""
     from reference.vbi_modal import sprung_mass_modal
     from vbi_exudyn.model_script import build_from_script
 
@@ -341,7 +345,7 @@ def test_yang_yau_with_cruise(contact, cv):
 def test_quarter_car_on_a_sinusoidal_road_with_cruise_matches_the_transfer_function():
     """tests/test_liftoff_and_road.py's quarter car on r = a sin(2 pi x / lam) (rigid approach
     road), driven by Cruise: steady body acceleration amplitude vs the 2-DOF frequency response
-    within 1 % (the roughness is read at the wheel's actual position)."""
+    within 1 % (measured 0.001 %; the roughness is read at the wheel's actual position)."""
     ms, ks, cs, mu, kt, ct = 400.0, 2.5e4, 1.5e3, 45.0, 2.0e5, 400.0
     car_ = vx.quarter_car(name="qc", body_mass=ms, k_suspension=ks, c_suspension=cs, unsprung_mass=mu, k_tyre=kt,
                           c_tyre=ct)

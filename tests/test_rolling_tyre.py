@@ -163,6 +163,9 @@ def test_braking_locked_wheels_decelerate_at_mu_g_and_stop_in_v2_over_2mug():
     assert d == pytest.approx(speed[i0] ** 2 / (2 * mu * G), rel=0.01)
     locked = res["vehicle/hc/brake_state"] == 2
     assert locked[-1]
+    # the wheel loads are where the vehicle is (not where the speed profile would put it)
+    assert res["vehicle/hc/axle1/x"][-1] == pytest.approx(res["vehicle/hc/body/x"][-1] + 1.2, abs=2e-3)
+    assert res["vehicle/hc/axle2/x"][-1] == pytest.approx(res["vehicle/hc/body/x"][-1] - 1.4, abs=2e-3)
     assert np.all(res["vehicle/hc/axle1/slip"][locked & moving] < -0.99)  # a locked wheel: slip -1
 
 
@@ -387,3 +390,16 @@ def test_lift_off_with_a_cruise_driver_at_rest():
     assert f.min() >= -1e-6 * 100.0 * G
     assert np.all(f[lift > 0] == 0.0)
     assert np.all(res["vehicle/light/axle1/longitudinal_force"][lift > 0] == 0.0)
+
+
+def test_abs_brakes_at_mu_g_without_locking():
+    """Ideal ABS (brake force capped at mu N): the tyre force approaches mu N from below, so the
+    deceleration is just under mu g (measured -1.25 %, tol 2 %), with the wheels still turning
+    until the vehicle is nearly at rest (brake_state stays 1 above 1 m/s)."""
+    res = _brake(V=15.0, duration=2.6, driver=Brake(deceleration=9.0, time=0.2, abs=True))
+    speed = res["vehicle/hc/speed"]
+    braking = (res.time > 0.35) & (speed > 1.0)
+    print("abs decel", np.mean(res["vehicle/hc/body/ax"][braking]) / (-0.7 * G) - 1)
+    assert np.mean(res["vehicle/hc/body/ax"][braking]) == pytest.approx(-0.7 * G, rel=0.02)
+    assert np.all(res["vehicle/hc/brake_state"][braking] == 1)
+    assert np.all(res["vehicle/hc/axle1/spin_rate"][braking] > 0.0)

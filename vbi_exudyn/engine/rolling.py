@@ -50,6 +50,9 @@ TREAD_Y_RATE = (2.0 * math.pi * 50.0) ** 2
 #: [m/s] a braked wheel whose rolling speed R Omega is below V_LOCK is locked (its brake is a damper
 #: F_b / V_LOCK); above (1 + LOCK_TOL) V_LOCK it slips with the constant brake force F_b
 V_LOCK = 1.0e-3
+#: a spin load (drive / rolling resistance) is re-sent when it changed by more than LOAD_TOL times
+#: the axle's static load (1e-4 g of the vehicle: a speed error of 1e-4 g * time constant)
+LOAD_TOL = 1.0e-4
 LOCK_TOL = 1.0e-2
 #: relative band of the tyre force limit reported as ``sliding``
 SLIDING_TOL = 1.0e-2
@@ -170,6 +173,9 @@ class RollingSet:
         self.iv = np.array([r[0] for r in rows], dtype=int)
         self.brake = [r[2].brake for r in rows]
         self.R = np.array([r[2].radius for r in rows])
+        self.N_static = np.array([r[2].static_load for r in rows])
+        self._dirs = np.array([rv.placement.direction for rv in rolling], dtype=float)
+        self._rows_of = [np.flatnonzero(self.iv == k) for k in range(len(rolling))]
         self.F_b = np.zeros(self.n)                 # brake force T_b / R [N]
         self.mode = np.zeros(self.n, dtype=int)     # 0 off, 1 slip, 2 stick (locked)
         self.sign0 = np.zeros(self.n)               # sign of R Omega at the step start (slip)
@@ -204,10 +210,8 @@ class RollingSet:
     def vehicle_speed(self, v) -> np.ndarray:
         """Speedometer speed along the travel direction [m/s] per vehicle (mean R Omega)."""
         s = self.spin_speed(v)
-        out = np.zeros(len(self.vehicles))
-        for k, rv in enumerate(self.vehicles):
-            out[k] = rv.placement.direction * float(np.mean(s[self.iv == k]))
-        return out
+        nv = len(self.vehicles)
+        return self._dirs * np.bincount(self.iv, weights=s, minlength=nv) / np.bincount(self.iv, minlength=nv)
 
     # -------------------------------------------------------------- per step
     def pre_step(self, mbs, t: float, q, v, fn) -> None:
@@ -219,11 +223,13 @@ class RollingSet:
         spd = self.vehicle_speed(v)
         self.travelled += np.abs(spd) * h
         sp = self.spin_speed(v)
+        sp_l = sp.tolist()
+        fn_l = fn[self.crow].tolist() if fn is not None else None
         a_g = None
         for k, rv in enumerate(self.vehicles):
             p = rv.placement
             d = p.driver
-            rows = np.flatnonzero(self.iv == k)
+            rows = self._rows_of[k]
             M = p.vehicle.total_mass
             T_drive = 0.0
             if d.kind == "brake" and self.onset[k] is None:
@@ -245,26 +251,26 @@ class RollingSet:
                 # rolling-resistance feed-forward, faded out with the target speed (a car held at rest
                 # by the controller needs no drive torque)
                 rr = sum(ax.f_r * ax.static_load * ax.radius * min(1.0, vt / ax.v_rr) for ax in rv.axles)
-                T_drive = float(np.clip(R0 * M * (vt - spd[k]) / tc + rr, -lim, lim))
+                T_drive = min(max(R0 * M * (vt - float(spd[k])) / tc + rr, -lim), lim)
             if braking:
                 ramp = 1.0 if d.ramp_time <= 0 else min(1.0, (t - self.onset[k]) / d.ramp_time)
                 for c in rows:
                     ax = self.rows[c][2]
                     F = ramp * d.deceleration * M * ax.share
-                    if d.abs and fn is not None:  # ideal ABS: never more than the tyre can take
-                        F = min(F, ax.mu * max(float(fn[self.crow[c]]), 0.0))
+                    if d.abs and fn_l is not None:  # ideal ABS: never more than the tyre can take
+                        F = min(F, ax.mu * max(fn_l[c], 0.0))
                     self.F_b[c] = F
                     if self.mode[c] == 0:
-                        self.mode[c] = 2 if abs(sp[c]) <= V_LOCK else 1
+                        self.mode[c] = 2 if abs(sp_l[c]) <= V_LOCK else 1
                         if self.mode[c] == 2:
                             self._stick(mbs, c)
                     if self.mode[c] == 2:
                         self._set_damping(mbs, c)
                 self.state[k] = max(self.state[k], BRAKE_ON)
-            for c in rows:
+            for c in rows.tolist():
                 ax = self.rows[c][2]
-                N = float(fn[self.crow[c]]) if fn is not None else ax.static_load
-                rr = ax.f_r * max(N, 0.0) * float(np.clip(sp[c] / ax.v_rr, -1.0, 1.0))
+                N = fn_l[c] if fn_l is not None else ax.static_load
+                rr = ax.f_r * max(N, 0.0) * min(max(sp_l[c] / ax.v_rr, -1.0), 1.0)
                 self.drive[c] = p.direction * T_drive * ax.share / ax.radius - rr
         self.sign0 = np.where(sp >= 0.0, 1.0, -1.0)
         self._send_loads(mbs)
@@ -272,9 +278,13 @@ class RollingSet:
     def _brake_load(self) -> np.ndarray:
         return np.where(self.mode == 1, -self.F_b * self.sign0, 0.0)
 
-    def _send_loads(self, mbs) -> None:
+    def _send_loads(self, mbs, force=False) -> None:
+        """Send the spin loads that changed by more than LOAD_TOL of the axle's static load (a cruise
+        torque changes a little every step; each change costs two Exudyn calls)."""
         Fw = self.drive + self._brake_load()
-        for c in np.flatnonzero(Fw != self.loads_sent).tolist():
+        d = np.abs(Fw - self.loads_sent)
+        send = ~(d <= (0.0 if force else LOAD_TOL) * self.N_static)  # NaN (never sent): send
+        for c in np.flatnonzero(send).tolist():
             mbs.SetLoadParameter(self.rows[c][2].load_body, "load", float(Fw[c]))
             mbs.SetLoadParameter(self.rows[c][2].load_tread, "load", float(-Fw[c]))
             self.loads_sent[c] = Fw[c]
@@ -330,7 +340,7 @@ class RollingSet:
             switched = True
         if not switched:
             return 0.0
-        self._send_loads(mbs)
+        self._send_loads(mbs, force=True)
         self.repeats += 1
         return DISCONTINUOUS_REPEAT
 

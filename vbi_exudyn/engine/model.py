@@ -68,6 +68,7 @@ class CompiledModel:
     _tolerances: dict = None
     _camber: dict = None
     _rayleigh: object = field(default=None, repr=False)  # Rayleigh dampers of a DampingSpec (to calibrate)
+    _rolling: object = field(default=None, repr=False)  # issue 13: engine/rolling.RollingSet (rolling tyres)
     _damping_: object = field(default=None, repr=False)  # RayleighDampers once calibrated
     _modal_damping: dict = field(default=None, repr=False)
     _bearing_histories: dict = field(default=None, repr=False)

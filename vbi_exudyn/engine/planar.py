@@ -39,7 +39,9 @@ def build(model) -> None:
     model._grounds = sub.grounds
     rayleigh = _build_rayleigh(model)
     model._vehicles = _build_vehicles(model)
-    model._contacts = _build_contacts(model)
+    from . import rolling as _rolling  # issue 13 wiring: rolling tyres (tread nodes, brakes, loads)
+    rolling = _rolling.build_all(mbs, scenario, model._vehicles)
+    model._contacts = _build_contacts(model, rolling)
     _build_point_masses(model)
     model._forces = _build_moving_forces(model)
     mbs.Assemble()
@@ -47,6 +49,7 @@ def build(model) -> None:
     deck.coord_index = np.array([mbs.systemData.GetNodeLTGODE2(nd)[0] for nd in deck.nodes], dtype=int)
     if model._contacts is not None:
         model._contacts.finalize(mbs, n)
+    model._rolling = _rolling.make_set(mbs, rolling, model._contacts, scenario, sub, n)  # issue 13 wiring
     sv = scenario.solver
     model._tolerances = tol = newton_tolerances(scenario)
     model._settings = settings = simulation_settings(end_time=scenario.duration, n_steps=scenario.n_steps,
@@ -78,7 +81,7 @@ def _build_vehicles(model) -> list:
     return out
 
 
-def _build_contacts(model):
+def _build_contacts(model, rolling=None):
     sc, deck, sub = model.scenario, model._deck, model._sub
     if not model._vehicles:
         return None
@@ -89,7 +92,7 @@ def _build_contacts(model):
         model._camber = {"kind": "dead_load", "max_m": float(np.max(-w)), "min_m": float(np.min(-w))}
     return ContactSet(model._mbs, deck=deck, approach_ground=sub.support_ground[0], exit_ground=sub.support_ground[-1],
                       vehicles=model._vehicles, deck_length=sc.deck.length, duration=sc.duration, dt=sc.dt,
-                      unilateral=sc.contact == "unilateral", roughness=road)
+                      unilateral=sc.contact == "unilateral", roughness=road, rolling=rolling)
 
 
 def _build_point_masses(model) -> None:
@@ -160,6 +163,9 @@ def install_hooks(model, hooks) -> None:
         hooks.post_step.append(mon.seat_check(hooks))  # stops the run when a bearing leaves its seat
     if model._forces is not None:
         hooks.pre_step.append(lambda mbs_, t: model._forces.place(mbs_, t))
+    if model._rolling is not None:  # issue 13 wiring: drivers and brakes before the contact placement
+        from .rolling import install as _install_rolling
+        _install_rolling(model._rolling, hooks, sdata)
     if cs is not None:
         def place(mbs_, t):
             cs.place(mbs_, t, hooks.q_ext(mbs_))  # t = end of the step
@@ -192,6 +198,9 @@ def add_meta(model, t_arr, ch, units, meta) -> None:
 
 def add_derived_meta(model, t_arr, ch, meta) -> None:
     meta["camber"] = dict(model._camber or {})
+    if model._rolling is not None:  # issue 13 wiring
+        from .rolling import meta as _rolling_meta
+        meta["rolling"] = _rolling_meta(model._rolling)
 
 
 def validity_limits(model) -> dict:

@@ -1,0 +1,501 @@
+"""Rolling tyres and drivers of the planar vehicles (issue 13; model in :mod:`vbi_exudyn.specs.drivers`).
+
+Coordinates.  Every axle of a rolling vehicle gets a *tread* node tau (``NodePoint2D``; its x is
+the absolute position of the tread point under the wheel, tau = x_b - R phi with phi the spin
+angle; its y is an unused coordinate held by a decoupled stiff spring).  The spin kinetic energy
+1/2 I phi'^2 = 1/2 m_w (x_b' - tau')^2, m_w = I / R^2, is one ``ObjectGenericODE2`` with a
+constant mass matrix on (body, tau): no user function, no constraint.  With this choice every
+tyre element is a two-point element of Exudyn:
+
+* the tyre's longitudinal carcass spring k_x = C_kappa / sigma_kappa is a
+  ``CartesianSpringDamper`` (x only) between the deck point under the wheel (the moving marker of
+  :mod:`vbi_exudyn.engine.contact`) and tau; its offset carries the marker's travel (the
+  "anchor", so the tread point does not move when the marker moves on), the relaxation creep and
+  the sliding (return mapping of :mod:`vbi_exudyn.engine.plasticity` in the contact kernels);
+* the parked lock is a stiff ``CoordinateSpringDamper`` k_b = BRAKE_STIFFNESS k_x between x_b and
+  tau (tau moves with the body; also every wheel's lock in the static stage); the service brake
+  is a Coulomb torque with a slip / stick state (:class:`RollingSet`);
+* drive torque and rolling resistance are coordinate loads +-T/R on (x_b, tau), set once per
+  step (explicit: the cruise time constant is >> dt).
+
+Creep of the relaxation (offset += (1 - exp(-|Omega R| h / sigma)) u) is explicit once per step:
+its rate |Omega R| h / sigma is <= 0.2 per step for V <= 30 m/s, h = 1 ms and sigma >= 0.15 m.  The
+relaxation speed is the rolling speed |Omega R| at which new tread enters the contact patch (the
+stretched-string picture, Pacejka 2012 sec. 7.2.1); Pacejka's |V_x| equals it in free rolling and
+differs only for a locked or spinning wheel: a locked wheel is then a pure spring k_x below the
+friction limit (the parked limit, = the held model) and slides at mu N above it.
+
+Limits: the wheel centre's x is the body's (pitch terms of the spin kinematics neglected); the
+tyre force acts at the contact height like the held tyre (no brake pitch moment in 2D, as in the
+held model); an axle lumps its two wheels; expansion-joint gaps are not carried by the rolling
+tyre's offset (the tread point keeps its absolute position across a joint).
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from typing import List
+
+import numpy as np
+
+from ._exu import eii
+from .hooks import DISCONTINUOUS_REPEAT
+
+#: brake (lock) spring stiffness per tyre carcass stiffness k_x: the locked wheel's tyre is k_x
+#: in series with k_b, 0.01 % softer than k_x
+BRAKE_STIFFNESS = 1.0e4
+#: stiffness per spin mass [1/s^2] of the decoupled spring holding the unused tread y coordinate
+TREAD_Y_RATE = (2.0 * math.pi * 50.0) ** 2
+#: [m/s] a braked wheel whose rolling speed R Omega is below V_LOCK is locked (its brake is a damper
+#: F_b / V_LOCK); above (1 + LOCK_TOL) V_LOCK it slips with the constant brake force F_b
+V_LOCK = 1.0e-3
+#: a spin load (drive / rolling resistance) is re-sent when it changed by more than LOAD_TOL times
+#: the axle's static load (1e-4 g of the vehicle: a speed error of 1e-4 g * time constant)
+LOAD_TOL = 1.0e-4
+LOCK_TOL = 1.0e-2
+#: relative band of the tyre force limit reported as ``sliding``
+SLIDING_TOL = 1.0e-2
+#: brake states (channel ``vehicle/<v>/brake_state``)
+BRAKE_OFF, BRAKE_ON, BRAKE_LOCKED = 0, 1, 2
+
+
+def static_axle_loads(vehicle, g: float) -> np.ndarray:
+    """Static axle loads [N] of a rigid body on its axles (series suspension and tyre springs;
+    lever rule for two axles, stiffness-weighted for more), unsprung weights included."""
+    ax = vehicle.axles
+    W = vehicle.body_mass * g
+    if len(ax) == 1:
+        F = np.array([W])
+    else:
+        k = np.array([1.0 / (1.0 / a.k_suspension + (1.0 / a.k_tyre if a.unsprung_mass > 0 else 0.0)) for a in ax])
+        x = np.array([a.x for a in ax])
+        A = np.array([[k.sum(), (k * x).sum()], [(k * x).sum(), (k * x * x).sum()]])
+        w0, th = np.linalg.solve(A, [W, 0.0])
+        F = k * (w0 + th * x)
+    return F + np.array([a.unsprung_mass * g for a in ax])
+
+
+@dataclass
+class RollingAxle:
+    tread_node: int
+    tread_marker: int
+    brake: int            # CoordinateSpringDamper body x - tread x
+    load_body: int        # LoadCoordinate on body x
+    load_tread: int       # LoadCoordinate on tread x
+    m_spin: float         # I / R^2 [kg]
+    radius: float
+    k_x: float            # carcass stiffness C_kappa / sigma_kappa [N/m]
+    C_kappa: float
+    sigma: float
+    mu: float
+    f_r: float
+    v_rr: float
+    share: float          # static load share of the axle in the vehicle
+    static_load: float
+
+
+@dataclass
+class RollingVehicle:
+    placement: object
+    body_node: int
+    axles: List[RollingAxle] = field(default_factory=list)
+
+
+def build_rolling(mbs, bv, *, x_contacts0, gravity: float) -> RollingVehicle:
+    """Add tread nodes, spin inertia, brake springs and torque loads of one rolling vehicle
+    (after :func:`vbi_exudyn.engine.vehicles.build_vehicle`). ``x_contacts0``: the axles'
+    contact x [m] at t = 0."""
+    p = bv.placement
+    v = p.vehicle
+    tyre = p.tyre
+    drv = p.driver
+    g = gravity if gravity > 0 else 9.81
+    loads = static_axle_loads(v, g)
+    share = loads / loads.sum()
+    extra_inertia = getattr(drv, "reflected_inertia", 0.0)
+    body = bv.body_node
+    nb = 3 if bv.rigid else 2
+    body_x = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=body, coordinate=0))
+    rv = RollingVehicle(placement=p, body_node=int(body))
+    for ia, a in enumerate(v.axles):
+        I = tyre.spin_inertia + extra_inertia * share[ia]
+        R = tyre.radius
+        m_w = I / R ** 2
+        C = tyre.slip_stiffness(loads[ia])
+        k_x = C / tyre.sigma_kappa
+        mu = tyre.mu if tyre.mu is not None else (a.tyre_friction if a.tyre_friction is not None else 0.7)
+        tau = mbs.AddNode(eii.NodePoint2D(referenceCoordinates=[float(x_contacts0[ia]), 0.0],
+                                          initialVelocities=[0.0, 0.0], visualization=eii.VNodePoint2D(show=False)))
+        M = np.zeros((nb + 2, nb + 2))
+        M[0, 0] = m_w
+        M[0, nb] = M[nb, 0] = -m_w
+        M[nb, nb] = m_w
+        M[nb + 1, nb + 1] = m_w
+        K = np.zeros_like(M)
+        K[nb + 1, nb + 1] = m_w * TREAD_Y_RATE
+        mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=[body, tau], massMatrix=M, stiffnessMatrix=K,
+                                            dampingMatrix=np.zeros_like(M),
+                                            visualization=eii.VObjectGenericODE2(show=False)))
+        t_pos = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=tau))
+        t_x = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=tau, coordinate=0))
+        # brake / lock spring, active in the static stage (a free-rolling vehicle has no static x restraint)
+        brake = mbs.AddObject(eii.ObjectConnectorCoordinateSpringDamper(
+            markerNumbers=[body_x, t_x], stiffness=BRAKE_STIFFNESS * k_x, damping=0.0, offset=0.0,
+            activeConnector=True, visualization=eii.VObjectConnectorCoordinateSpringDamper(show=False)))
+        lb = mbs.AddLoad(eii.LoadCoordinate(markerNumber=body_x, load=0.0))
+        lt = mbs.AddLoad(eii.LoadCoordinate(markerNumber=t_x, load=0.0))
+        rv.axles.append(RollingAxle(tread_node=int(tau), tread_marker=int(t_pos), brake=int(brake), load_body=int(lb),
+                                    load_tread=int(lt), m_spin=m_w, radius=R, k_x=k_x, C_kappa=C,
+                                    sigma=tyre.sigma_kappa, mu=float(mu), f_r=tyre.rolling_resistance,
+                                    v_rr=tyre.v_rr, share=float(share[ia]), static_load=float(loads[ia])))
+    return rv
+
+
+class RollingSet:
+    """Drivers, brakes and spin states of all rolling vehicles of one system (runtime).
+
+    The service brake is a Coulomb torque on the spin with a slip / stick state per axle
+    (switched on the converged state in PostNewton, the step repeated on a switch, at most two
+    switches per axle and step): *slip* is the constant generalized force -F_b sign(R Omega) on
+    (x_b, tau), *stick* (a locked wheel) a damper c_b = F_b / V_LOCK on R Omega (implicit; a wheel
+    at the brake limit creeps at most V_LOCK); a stuck wheel slips again when |R Omega| exceeds
+    V_LOCK (the damper force would exceed F_b).  The parked lock is the stiff spring k_b."""
+
+    def __init__(self, rolling: List[RollingVehicle], contacts, duration: float, dt: float):
+        self.vehicles = rolling
+        self.cs = contacts
+        self.duration = duration
+        self.dt = dt
+        rows = [(iv, ia, ax) for iv, rv in enumerate(rolling) for ia, ax in enumerate(rv.axles)]
+        self.rows = rows
+        self.n = len(rows)
+        self.iv = np.array([r[0] for r in rows], dtype=int)
+        self.brake = [r[2].brake for r in rows]
+        self.R = np.array([r[2].radius for r in rows])
+        self.N_static = np.array([r[2].static_load for r in rows])
+        self._dirs = np.array([rv.placement.direction for rv in rolling], dtype=float)
+        self._rows_of = [np.flatnonzero(self.iv == k) for k in range(len(rolling))]
+        self.F_b = np.zeros(self.n)                 # brake force T_b / R [N]
+        self.mode = np.zeros(self.n, dtype=int)     # 0 off, 1 slip, 2 stick (locked)
+        self.sign0 = np.zeros(self.n)               # sign of R Omega at the step start (slip)
+        self.flips = np.zeros(self.n, dtype=int)
+        self.c_sent = np.full(self.n, np.nan)
+        self.active_b = np.ones(self.n, dtype=bool)  # the lock / brake connector is active
+        self.k_on = np.array([BRAKE_STIFFNESS * r[2].k_x for r in rows])  # its stiffness (parked / static lock)
+        self.state = np.zeros(len(rolling), dtype=int)
+        self.onset = [None] * len(rolling)
+        self.loads_sent = np.full(self.n, np.nan)
+        self.drive = np.zeros(self.n)               # drive + rolling-resistance generalized force [N]
+        self.t_c = 0.0
+        self.started = False
+        self.travelled = np.zeros(len(rolling))
+        self.repeats = 0
+        self.brake_work = 0.0
+        self.a_ground = lambda t: 0.0
+
+    def finalize(self, mbs, n_ode2: int, a_ground) -> None:
+        ltg = mbs.systemData.GetNodeLTGODE2
+        self.ib = np.array([ltg(self.vehicles[iv].body_node)[0] for iv, _, _ in self.rows], dtype=int)
+        self.it = np.array([ltg(ax.tread_node)[0] for _, _, ax in self.rows], dtype=int)
+        self.a_ground = a_ground
+        cs = self.cs
+        self.crow = np.array([cs.rolling_row[(iv, ia)] for iv, ia, _ in self.rows], dtype=int)
+
+    # -------------------------------------------------------------- kinematics
+    def spin_speed(self, v) -> np.ndarray:
+        """R Omega = x_b' - tau' [m/s] per axle."""
+        return v[self.ib] - v[self.it]
+
+    def vehicle_speed(self, v) -> np.ndarray:
+        """Speedometer speed along the travel direction [m/s] per vehicle (mean R Omega)."""
+        s = self.spin_speed(v)
+        nv = len(self.vehicles)
+        return self._dirs * np.bincount(self.iv, weights=s, minlength=nv) / np.bincount(self.iv, minlength=nv)
+
+    # -------------------------------------------------------------- per step
+    def pre_step(self, mbs, t: float, q, v, fn) -> None:
+        """Driver torques, brake onset / force / state, loads (t = end of the step)."""
+        h = max(t - self.t_c, 0.0)
+        if not self.started:
+            self._start(mbs)
+        self.flips.fill(0)
+        spd = self.vehicle_speed(v)
+        self.travelled += np.abs(spd) * h
+        sp = self.spin_speed(v)
+        sp_l = sp.tolist()
+        fn_l = fn[self.crow].tolist() if fn is not None else None
+        a_g = None
+        for k, rv in enumerate(self.vehicles):
+            p = rv.placement
+            d = p.driver
+            rows = self._rows_of[k]
+            M = p.vehicle.total_mass
+            T_drive = 0.0
+            if d.kind == "brake" and self.onset[k] is None:
+                if d.trigger == "time":
+                    if t >= d.time + d.reaction_time - 1e-12:
+                        self.onset[k] = d.time + d.reaction_time
+                else:
+                    a_g = self.a_ground(self.t_c) if a_g is None else a_g
+                    if abs(a_g) > d.threshold:
+                        self.onset[k] = self.t_c + d.reaction_time
+            braking = d.kind == "brake" and self.onset[k] is not None and t >= self.onset[k] - 1e-12
+            if d.kind in ("cruise", "in_gear") or (d.kind == "brake" and not braking):
+                tc = d.time_constant if d.kind != "brake" else d.cruise_time_constant
+                lim = getattr(d, "torque_limit", None)
+                R0 = rv.axles[0].radius
+                if lim is None:
+                    lim = 0.3 * M * 9.81 * R0
+                vt = p.target_speed(t, self.travelled[k])
+                # rolling-resistance feed-forward, faded out with the target speed (a car held at rest
+                # by the controller needs no drive torque)
+                rr = sum(ax.f_r * ax.static_load * ax.radius * min(1.0, vt / ax.v_rr) for ax in rv.axles)
+                T_drive = min(max(R0 * M * (vt - float(spd[k])) / tc + rr, -lim), lim)
+            if braking:
+                ramp = 1.0 if d.ramp_time <= 0 else min(1.0, (t - self.onset[k]) / d.ramp_time)
+                for c in rows:
+                    ax = self.rows[c][2]
+                    F = ramp * d.deceleration * M * ax.share
+                    if d.abs and fn_l is not None:  # ideal ABS: never more than the tyre can take
+                        F = min(F, ax.mu * max(fn_l[c], 0.0))
+                    self.F_b[c] = F
+                    if self.mode[c] == 0:
+                        self.mode[c] = 2 if abs(sp_l[c]) <= V_LOCK else 1
+                        if self.mode[c] == 2:
+                            self._stick(mbs, c)
+                    if self.mode[c] == 2:
+                        self._set_damping(mbs, c)
+                self.state[k] = max(self.state[k], BRAKE_ON)
+            for c in rows.tolist():
+                ax = self.rows[c][2]
+                N = fn_l[c] if fn_l is not None else ax.static_load
+                rr = ax.f_r * max(N, 0.0) * min(max(sp_l[c] / ax.v_rr, -1.0), 1.0)
+                self.drive[c] = p.direction * T_drive * ax.share / ax.radius - rr
+        self.sign0 = np.where(sp >= 0.0, 1.0, -1.0)
+        self._send_loads(mbs)
+
+    def _brake_load(self) -> np.ndarray:
+        return np.where(self.mode == 1, -self.F_b * self.sign0, 0.0)
+
+    def _send_loads(self, mbs, force=False) -> None:
+        """Send the spin loads that changed by more than LOAD_TOL of the axle's static load (a cruise
+        torque changes a little every step; each change costs two Exudyn calls)."""
+        Fw = self.drive + self._brake_load()
+        d = np.abs(Fw - self.loads_sent)
+        send = ~(d <= (0.0 if force else LOAD_TOL) * self.N_static)  # NaN (never sent): send
+        for c in np.flatnonzero(send).tolist():
+            mbs.SetLoadParameter(self.rows[c][2].load_body, "load", float(Fw[c]))
+            mbs.SetLoadParameter(self.rows[c][2].load_tread, "load", float(-Fw[c]))
+            self.loads_sent[c] = Fw[c]
+
+    def _start(self, mbs) -> None:
+        """First step: release the static lock of every wheel that is not parked; the brake
+        connectors of braking drivers become dampers (stiffness 0)."""
+        self.started = True
+        for c, (iv, ia, ax) in enumerate(self.rows):
+            kind = self.vehicles[iv].placement.driver.kind
+            if kind != "parked":
+                mbs.SetObjectParameter(self.brake[c], "activeConnector", False)
+                self.active_b[c] = False
+                if kind == "brake":
+                    mbs.SetObjectParameter(self.brake[c], "stiffness", 0.0)
+                    self.k_on[c] = 0.0
+
+    def _set_damping(self, mbs, c) -> None:
+        cb = self.F_b[c] / V_LOCK
+        if cb != self.c_sent[c]:
+            mbs.SetObjectParameter(self.brake[c], "damping", float(cb))
+            self.c_sent[c] = cb
+
+    def _stick(self, mbs, c) -> None:
+        self.mode[c] = 2
+        self._set_damping(mbs, c)
+        mbs.SetObjectParameter(self.brake[c], "activeConnector", True)
+        self.active_b[c] = True
+
+    def _slip(self, mbs, c, sign) -> None:
+        self.mode[c] = 1
+        self.sign0[c] = sign
+        mbs.SetObjectParameter(self.brake[c], "activeConnector", False)
+        self.active_b[c] = False
+
+    def post_newton(self, mbs, v) -> float:
+        """Slip -> stick when R Omega reached zero within the step; stick -> slip when the locked
+        wheel's damper would carry more than F_b. DISCONTINUOUS_REPEAT on a switch."""
+        if not np.any(self.mode > 0):
+            return 0.0
+        sp = self.spin_speed(v)
+        switched = False
+        for c in np.flatnonzero(self.mode > 0).tolist():
+            if self.flips[c] >= 2:
+                continue
+            if self.mode[c] == 1 and sp[c] * self.sign0[c] <= V_LOCK:
+                self._stick(mbs, c)
+            elif self.mode[c] == 2 and abs(sp[c]) > (1.0 + LOCK_TOL) * V_LOCK:
+                self._slip(mbs, c, 1.0 if sp[c] > 0 else -1.0)
+            else:
+                continue
+            self.flips[c] += 1
+            switched = True
+        if not switched:
+            return 0.0
+        self._send_loads(mbs, force=True)
+        self.repeats += 1
+        return DISCONTINUOUS_REPEAT
+
+    def commit(self, t: float, v) -> None:
+        h = t - self.t_c
+        if h > 0 and np.any(self.mode > 0):
+            sp = self.spin_speed(v)
+            P = np.where(self.mode == 1, self.F_b * np.abs(sp),
+                         np.where(self.mode == 2, self.F_b / V_LOCK * sp * sp, 0.0))
+            self.brake_work += float(P.sum() * h)
+        self.t_c = float(t)
+        for k in range(len(self.vehicles)):
+            rows = self.iv == k
+            if self.state[k] != BRAKE_OFF:
+                self.state[k] = BRAKE_LOCKED if np.all(self.mode[rows] == 2) else BRAKE_ON
+
+    def warn_unfired(self) -> None:
+        for k, rv in enumerate(self.vehicles):
+            d = rv.placement.driver
+            if d.kind == "brake" and self.onset[k] is None:
+                what = (f"t = {d.time + d.reaction_time:g} s" if d.trigger == "time"
+                        else f"ground acceleration > {d.threshold:g} m/s^2")
+                warnings.warn(f"vehicle {rv.placement.vehicle.name!r}: the brake trigger ({what}) did not fire "
+                              f"within the run ({self.duration:g} s)", UserWarning, stacklevel=3)
+
+
+# ------------------------------------------------------------------ wiring (called from engine/model.py)
+def build_all(mbs, scenario, vehicles) -> list:
+    """RollingVehicle (or None for a held vehicle) of every built vehicle."""
+    from .vehicles import axle_offsets
+
+    out = []
+    for bv in vehicles:
+        p = bv.placement
+        if not p.rolling:
+            out.append(None)
+            continue
+        xf, _ = p.front_axle_x(np.array([0.0]), scenario.deck.length)
+        out.append(build_rolling(mbs, bv, x_contacts0=float(xf[0]) + axle_offsets(p), gravity=scenario.gravity))
+    return out
+
+
+def make_set(mbs, rolling, contacts, scenario, sub, n_ode2: int):
+    """The RollingSet of a compiled system (after Assemble), or None without rolling vehicles."""
+    if not any(r is not None for r in rolling):
+        return None
+    rs = RollingSet([r for r in rolling if r is not None], contacts, scenario.duration, scenario.dt)
+    rs.finalize(mbs, n_ode2, ground_acceleration(scenario))
+    return rs
+
+
+def ground_acceleration(scenario):
+    """Longitudinal ground acceleration a(t) [m/s^2] seen by a brake trigger: the first excitation
+    group with a longitudinal record (its delay applied), else the second difference of the
+    prescribed ground displacement u_x(t), else zero."""
+    ex = scenario.excitation
+    if ex is not None:
+        for grp in ex.groups.values():
+            if grp.longitudinal is not None:
+                rec, d = grp.longitudinal, float(grp.delay)
+                return lambda t: float(rec.at(np.array([t - d])).acc[0]) if t >= d else 0.0
+    gd = scenario.ground_displacement
+    if gd is not None and gd[0] is not None:
+        u, e = gd[0], scenario.dt
+
+        def acc(t):
+            return float((u(t + e) - 2.0 * u(t) + u(max(t - e, 0.0))) / e ** 2) if t >= e else 0.0
+        return acc
+    return lambda t: 0.0
+
+
+def install(rs, hooks, sdata) -> None:
+    """Register the driver / brake hooks (before the contact placement of the same step)."""
+
+    def pre(mbs_, t):
+        rs.pre_step(mbs_, t, hooks.q_ext(mbs_), np.append(sdata.GetODE2Coordinates_t(), 0.0), rs.cs._fn_last)
+
+    hooks.pre_step.append(pre)
+    hooks.post_newton.append(lambda mbs_, t: rs.post_newton(mbs_, np.append(sdata.GetODE2Coordinates_t(), 0.0)))
+    hooks.post_step.append(lambda mbs_, t: rs.commit(t, np.append(sdata.GetODE2Coordinates_t(), 0.0)))
+
+
+def add_channels(rec, rs, mbs) -> None:
+    """Per rolling axle ``slip``, ``spin_rate``, ``longitudinal_force``, ``sliding``; per rolling
+    vehicle ``x`` (front contact), ``speed``, ``brake_state``."""
+    if rs is None:
+        return
+    cs = rs.cs
+    crow = rs.crow
+    sdata = mbs.systemData
+    front = [int(np.flatnonzero(rs.iv == k)[0]) for k in range(len(rs.vehicles))]
+    dirs = np.array([rv.placement.direction for rv in rs.vehicles], dtype=float)
+
+    def channels(q, v_, a_):
+        v = np.append(sdata.GetODE2Coordinates_t(), 0.0)
+        _, _, f = cs._kinematics(q, v)
+        f = f[crow]
+        on = cs.in_contact[crow]
+        F = np.where(on, -f, 0.0)                        # tyre force on the vehicle along +x [N]
+        fn = cs._fn_last if cs._fn_last is not None else cs.forces(q, v)[0]
+        lim = cs.mu_x[crow] * np.maximum(fn[crow], 0.0)
+        sliding = (on & (np.abs(F) >= lim * (1.0 - SLIDING_TOL))).astype(float)
+        spin = rs.spin_speed(v)                           # R Omega [m/s]
+        vx = cs.vx[crow]
+        slip = (spin - vx) / np.maximum(np.abs(vx), [ax.v_rr for _, _, ax in rs.rows])
+        speed = dirs * v[rs.ib[front]]
+        return np.concatenate([slip, spin / rs.R, F, sliding, cs.x[crow][front], speed, rs.state.astype(float)])
+
+    names_w = [cs.names[c] for c in crow]
+    vnames = [f"vehicle/{rv.placement.vehicle.name}" for rv in rs.vehicles]
+    names = ([f"{w}/slip" for w in names_w] + [f"{w}/spin_rate" for w in names_w]
+             + [f"{w}/longitudinal_force" for w in names_w] + [f"{w}/sliding" for w in names_w]
+             + [f"{v}/x" for v in vnames] + [f"{v}/speed" for v in vnames] + [f"{v}/brake_state" for v in vnames])
+    units = ["1"] * rs.n + ["rad/s"] * rs.n + ["N"] * rs.n + ["1"] * rs.n + ["m"] * len(vnames) + ["m/s"] * len(vnames) + ["1"] * len(vnames)
+    rec.computed(names, units, channels)
+
+
+def meta(rs) -> dict:
+    """``meta["rolling"]``: brake onsets, brake step repeats, dissipated brake / creep work."""
+    rs.warn_unfired()
+    return {"brake_onset": {rv.placement.vehicle.name: rs.onset[k] for k, rv in enumerate(rs.vehicles)},
+            "brake_repeats": int(rs.repeats), "brake_work_J": float(rs.brake_work),
+            "creep_work_J": float(rs.cs.creep_work)}
+
+
+def energy_items(model):
+    """Energy items of the rolling tyres (:func:`vbi_exudyn.engine.energy.planar_layout`): the work of
+    the drive / rolling-resistance / brake-slip generalized forces on the spin (``input_loads``:
+    the engine's input minus rolling resistance and sliding-brake dissipation) and the work
+    absorbed by the lock / brake connectors (``tyres``). Returns (items, loads to keep out of
+    the gravity potential)."""
+    from .energy import Item
+
+    rs = model._rolling
+    if rs is None:
+        return [], set()
+    excl = {ax.load_body for _, _, ax in rs.rows} | {ax.load_tread for _, _, ax in rs.rows}
+
+    def torques(ctx):
+        q = ctx["q"]
+        return q[rs.ib] - q[rs.it], np.nan_to_num(rs.loads_sent.copy())
+
+    def fold_torques(a, cur, prev, c, p):  # the loads are held over the step
+        return a + float(cur[1] @ (cur[0] - prev[0]))
+
+    def lock(ctx):
+        q, v = ctx["q"], ctx["v"]
+        u = q[rs.it] - q[rs.ib]
+        c_b = np.where(rs.mode == 2, np.nan_to_num(rs.c_sent), 0.0)
+        f = np.where(rs.active_b, rs.k_on * u + c_b * (v[rs.it] - v[rs.ib]), 0.0)
+        return u, f
+
+    def fold_lock(a, cur, prev, c, p):
+        # the brake connectors' offsets stay 0 (slip and stick are load / damper states)
+        return a + 0.5 * float((cur[1] + prev[1]) @ (cur[0] - prev[0]))
+
+    return [Item("wheel_torques", "input_loads", torques, fold_torques),
+            Item("wheel_brakes", "tyres", lock, fold_lock)], excl

@@ -723,6 +723,9 @@ def spatial_layout(model):
 
             items += [work(term, term, lambda c, s=sample: s(c)[:2], els),
                       power(f"damping_{term}", "damping", lambda c, s=sample: s(c)[2])]
+    rd = model._damping  # Rayleigh dashpots of a DampingSpec (beta K is in the beams' section damping)
+    if rd is not None and rd.connectors:
+        items.append(power("damping_rayleigh", "damping", lambda c: rd.power(c["v"]), rd.connectors))
     gq, gae = [], []
     for g in model._grounds.values():
         if g.moving:

@@ -175,14 +175,13 @@ class CompiledModel:
 
     def modal_damping(self, n: int = 6) -> dict:
         """Frequencies [Hz] and damping ratios of the lowest ``n`` modes of the linearised damped
-        system about the static state (planar; complex eigenvalues λ: f = |λ|/2π, ζ = -Re λ/|λ|;
+        system about the static state (planar and spatial; complex eigenvalues λ: f = |λ|/2π, ζ = -Re λ/|λ|;
         Exudyn's M, K, D projected on the constraints' null space). Includes every damper of the
         model (Rayleigh or member damping, bearings, tyres and suspensions); overdamped modes are left out."""
         from .damping import complex_modal_damping
 
-        self._planar_only("modal_damping")
         self.static()
-        return complex_modal_damping(self._mbs, n)
+        return complex_modal_damping(self._mbs, n, singular=self.space == "spatial")
 
     def modal_properties(self, n: int = 10, damping: bool = True) -> dict:
         """Participation factors, effective modal masses (longitudinal x, vertical y) and damping

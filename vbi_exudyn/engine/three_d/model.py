@@ -46,8 +46,7 @@ def newton_abs_tol_3d(scenario: Scenario) -> float:
 
 #: Scenario features the spatial model does not build yet: (field, is it given?)
 _PLANAR_ONLY = (("moving_forces", lambda sc: bool(sc.moving_forces)), ("point_masses", lambda sc: bool(sc.point_masses)),
-                ("ground_displacement", lambda sc: sc.ground_displacement is not None),
-                ("damping", lambda sc: sc.damping is not None))
+                ("ground_displacement", lambda sc: sc.ground_displacement is not None))
 
 
 def build(model) -> None:
@@ -69,6 +68,10 @@ def build(model) -> None:
         model._sub = _build_substructure(model)
     else:
         model._supports = build_core_supports(mbs, d, deck, grounds, fixed, keys)
+    if scenario.damping is not None:  # Rayleigh dashpots (c = 0 until calibrated after the static stage)
+        from ..damping import add_rayleigh_dampers_spatial
+
+        model._rayleigh = add_rayleigh_dampers_spatial(mbs, d, deck, model._sub, grounds, keys, fixed)
     model._vehicles = _build_vehicles(model)
     model._contacts = _build_contacts(model, keys)
     mbs.Assemble()
@@ -142,7 +145,12 @@ def static_wheel_forces(model, q) -> np.ndarray:
 
 
 def after_static(model) -> None:
-    pass
+    """Calibrate and set the Rayleigh damping of a DampingSpec (one procedure for both dimensions:
+    :func:`vbi_exudyn.engine.planar._rayleigh_damping`, on the bridge alone under traffic)."""
+    if model._rayleigh is not None:
+        from ..planar import _rayleigh_damping
+
+        _rayleigh_damping(model, model._rayleigh)
 
 
 # --------------------------------------------------------------------------------------------- run
@@ -166,6 +174,8 @@ def energy_layout():
 
 def add_meta(model, t_arr, ch, units, meta) -> None:
     meta["static_wheel_loads"] = model.static_wheel_loads
+    if model._damping is not None:  # the Rayleigh calibration and achieved ratios (as planar)
+        meta["damping"], meta["modal_damping"] = dict(model._damping.info), dict(model._modal_damping)
     if model._sub is not None:
         meta.update(model._sub.meta())
     # the planar meta shapes (vbi_exudyn.schema; engine/result_meta.py, one implementation for both)

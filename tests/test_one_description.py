@@ -140,10 +140,7 @@ def test_planar_only_features_are_refused_by_the_spatial_compiler():
                      moving_forces=(vx.MovingForce(name="f", force=1e4, position=5.0),))
     err = _field(lambda: vx.compile_scenario(sc))
     assert err.field == "scenario.moving_forces" and "spatial" in str(err)
-    damping = vx.DampingSpec(ratio=0.02)
-    err = _field(lambda: vx.compile_scenario(vx.Scenario(deck=_deck("spatial"), duration=0.01, dt=0.005,
-                                                         damping=damping)))
-    assert err.field == "scenario.damping" and err.value == damping
+    # (Scenario.damping is built in spatial models: tests/test_damping_spatial.py)
 
 
 # ------------------------------------------------------------------ defaults and the public API

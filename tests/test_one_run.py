@@ -53,7 +53,7 @@ def test_compile_builds_and_the_static_stage_runs_once_on_first_need(space):
         m.run()
 
 
-@pytest.mark.parametrize("method", ["mode_shapes", "modal_damping", "modal_properties"])
+@pytest.mark.parametrize("method", ["mode_shapes", "modal_properties"])  # modal_damping: both (test_damping_spatial)
 def test_planar_only_methods_refuse_a_spatial_model(method):
     m = vx.compile_scenario(scenario("spatial"))
     with pytest.raises(SpecError) as e:

@@ -146,3 +146,16 @@ def test_spatial_and_planar_ratios_of_the_same_viaduct_agree():
     for kind, a, b, z2, z3, dev in rows:
         assert abs(b / a - 1) < 0.01, (kind, a, b)
         assert abs(dev) < 0.01, (kind, z2, z3)
+
+
+def test_spatial_traffic_keeps_the_bridge_alone_coefficients():
+    """With traffic (here a point mass) alpha and beta are those of the bridge alone (as planar),
+    and the loaded model's first-mode ratio moves off the target (the mass is not in the calibration)."""
+    _, d3 = _viaducts()
+    spec = vx.DampingSpec(ratio=0.03)
+    alone = vx.compile_scenario(vx.Scenario(deck=d3, duration=0.01, dt=2e-3, damping=spec))
+    loaded = vx.compile_scenario(vx.Scenario(deck=d3, duration=0.01, dt=2e-3, damping=spec,
+                                             point_masses=(vx.PointMass(name="m1", x=45.0, mass=2e5),)))
+    assert loaded._damping.alpha == alone._damping.alpha and loaded._damping.beta == alone._damping.beta
+    assert alone.modal_damping(1)["ratios"][0] == pytest.approx(0.03, rel=2e-3)
+    assert loaded.modal_damping(1)["ratios"][0] != pytest.approx(0.03, rel=2e-3)

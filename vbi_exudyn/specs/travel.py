@@ -229,9 +229,9 @@ class MovingForce:
 class PointMass:
     """A mass [kg] fixed on the deck at x [m] (vehicles as added mass), with its weight.
 
-    It is lumped at the deck node nearest to ``x`` (in both x and y): put ``x``
-    on a node (element boundaries are at multiples of span / elements) for an
-    exact position.
+    It is lumped at the deck node nearest to ``x`` (in both x and y; spatial: x, y
+    and z, on the deck axis, no lateral offset): put ``x`` on a node (element
+    boundaries are at multiples of span / elements) for an exact position.
     """
 
     name: str

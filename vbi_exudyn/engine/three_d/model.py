@@ -45,7 +45,7 @@ def newton_abs_tol_3d(scenario: Scenario) -> float:
 
 
 #: Scenario features the spatial model does not build yet: (field, is it given?)
-_PLANAR_ONLY = (("moving_forces", lambda sc: bool(sc.moving_forces)), ("point_masses", lambda sc: bool(sc.point_masses)),
+_PLANAR_ONLY = (("moving_forces", lambda sc: bool(sc.moving_forces)),
                 ("ground_displacement", lambda sc: sc.ground_displacement is not None))
 
 
@@ -74,6 +74,7 @@ def build(model) -> None:
         model._rayleigh = add_rayleigh_dampers_spatial(mbs, d, deck, model._sub, grounds, keys, fixed)
     model._vehicles = _build_vehicles(model)
     model._contacts = _build_contacts(model, keys)
+    _build_point_masses(model)
     mbs.Assemble()
     n = model.n_coordinates = mbs.systemData.ODE2Size()
     if model._contacts is not None:
@@ -110,6 +111,20 @@ def _build_vehicles(model) -> list:
     return out
 
 
+def _build_point_masses(model) -> None:
+    """``Scenario.point_masses`` (vehicles as added mass, as planar): an ``ObjectMassPoint`` on the
+    deck node nearest to ``x`` (on the deck axis: the NodePointSlope23 position), with its weight
+    as a nodal force. Limits: no lateral offset (no roll inertia or torsional coupling of an
+    eccentric mass) and no rotary inertia of the mass."""
+    sc, mbs, deck = model.scenario, model._mbs, model._deck
+    for pm in sc.point_masses:
+        k = int(np.argmin(np.abs(deck.x_nodes - pm.x)))
+        mbs.AddObject(eii.ObjectMassPoint(nodeNumber=deck.nodes[k], mass=pm.mass, visualization=eii.VObjectMassPoint(show=False)))
+        if sc.gravity > 0:
+            mk = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=deck.nodes[k]))
+            mbs.AddLoad(eii.LoadForceVector(markerNumber=mk, loadVector=[0.0, -pm.mass * sc.gravity, 0.0]))
+
+
 def _build_contacts(model, keys):
     sc = model.scenario
     if not model._vehicles:
@@ -128,7 +143,7 @@ def static_place(model) -> None:
 
 def static_loaded(model) -> bool:
     sc = model.scenario
-    return sc.gravity > 0 and (sc.deck_self_weight or bool(sc.vehicles) or model._sub is not None)
+    return sc.gravity > 0 and (sc.deck_self_weight or bool(sc.vehicles) or bool(sc.point_masses) or model._sub is not None)
 
 
 def before_static(model) -> None:

@@ -136,11 +136,12 @@ def test_spatial_model_checks_name_the_field(name, build, field, match):
 
 def test_planar_only_features_are_refused_by_the_spatial_compiler():
     """Features the spatial engine does not build yet: a SpecError, never a silently ignored input."""
-    sc = vx.Scenario(deck=_deck("spatial"), duration=0.01, dt=0.005,
-                     moving_forces=(vx.MovingForce(name="f", force=1e4, position=5.0),))
+    gd = (lambda t: 0.0, None)
+    sc = vx.Scenario(deck=_deck("spatial"), duration=0.01, dt=0.005, ground_displacement=gd)
     err = _field(lambda: vx.compile_scenario(sc))
-    assert err.field == "scenario.moving_forces" and "spatial" in str(err)
-    # (Scenario.damping is built in spatial models: tests/test_damping_spatial.py)
+    assert err.field == "scenario.ground_displacement" and "spatial" in str(err)
+    # (damping, point_masses and moving_forces are built in spatial models: tests/test_damping_spatial.py,
+    # test_point_masses_spatial.py, test_moving_force_spatial.py)
 
 
 # ------------------------------------------------------------------ defaults and the public API

@@ -22,7 +22,7 @@ Balance, every term in J::
 
 * ``input_ground``: work of the ground-driver constraint forces on the prescribed ground
   displacement, -∫ λ du_g (absolute formulation; λ is the dynamic multiplier).
-* ``input_loads``: work of the moving forces on the deck (planar).
+* ``input_loads``: work of the moving forces on the deck (planar and spatial).
 * ``input_travel``: work of the prescribed travel (the tyre anchors / road points move along the
   road and the deformed deck): -∫ f · dA with A the anchor position (planar: plus the spring offset).
 * ``kinetic``: ½ q̇ᵀ M q̇ minus its initial value (M constant, taken once from Exudyn; planar
@@ -658,16 +658,21 @@ def _planar_tyres(cs):
             Item("input_travel", "input_travel", tyres, fold_travel)]
 
 
-def _planar_loads(fs, deck):
-    """Work of the moving forces on the deck (Hermite weights at the load positions, both ends)."""
+def _planar_loads(fs, deck, spatial: bool = False):
+    """Work of the moving forces on the deck (weights of the deck's vertical displacement at the
+    load positions, both ends: planar Hermite, spatial the ANCFBeam's linear position weights)."""
     def sample(ctx):
         x = fs.x
         F = np.array([float(f.force) for f in fs.forces])
         on = (x >= 0.0) & (x <= fs.L)
-        e, xi = deck.locate(x)
-        S, _ = deck.hermite(e, xi)
         base = deck.coord_index
-        idx = np.stack([base[e] + 1, base[e] + 3, base[e + 1] + 1, base[e + 1] + 3], axis=1)
+        if spatial:
+            nodes, S = deck.weights(x)
+            idx = base[nodes] + 1
+        else:
+            e, xi = deck.locate(x)
+            S, _ = deck.hermite(e, xi)
+            idx = np.stack([base[e] + 1, base[e] + 3, base[e + 1] + 1, base[e + 1] + 3], axis=1)
         return idx, np.where(on[:, None], S, 0.0) * (-F)[:, None]
 
     def fold(a, cur, prev, c, p):
@@ -786,4 +791,8 @@ def spatial_layout(model):
             raise NotImplementedError(f"energy: {o['objectType']} object {i} ({o.get('name', '')}) belongs to no energy item")
     if sus:
         items.append(connector_work(mbs, "suspensions", "suspensions", sus))
+    if model._forces is not None:  # moving forces: their work, and their loads are not gravity
+        items.append(_planar_loads(model._forces, model._deck, spatial=True))
+        for tab in model._forces.table:
+            excl.update(int(v[1]) for v in tab.values())
     return items, excl

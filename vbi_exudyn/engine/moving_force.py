@@ -8,8 +8,12 @@ from .deck import BuiltDeck
 
 
 class MovingForces:
-    def __init__(self, mbs, *, deck: BuiltDeck, forces, deck_length: float, duration: float, dt: float):
+    def __init__(self, mbs, *, deck: BuiltDeck, forces, deck_length: float, duration: float, dt: float,
+                 centred: bool = False):
+        """``centred``: the elements' local axial coordinate runs from -le/2 to le/2 (spatial
+        ObjectANCFBeam) instead of 0 to le (Cable2D)."""
         self.deck = deck
+        self.centred = bool(centred)
         self.forces = tuple(forces)
         self.L = float(deck_length)
         t_grid = np.linspace(0.0, duration + 2.0 * dt, int(round(duration / dt)) + 3)
@@ -39,7 +43,8 @@ class MovingForces:
             if self.current[i] is not None and self.current[i] is not new:
                 mbs.SetLoadParameter(self.current[i][1], "loadVector", [0.0, 0.0, 0.0])
             if new is not None:
-                mbs.SetMarkerParameter(new[0], "localPosition", [float(xi[0]), 0.0, 0.0])
+                xl = float(xi[0]) - (0.5 * float(self.deck.element_length[int(e[0])]) if self.centred else 0.0)
+                mbs.SetMarkerParameter(new[0], "localPosition", [xl, 0.0, 0.0])
                 if self.current[i] is not new:
                     mbs.SetLoadParameter(new[1], "loadVector", [0.0, -float(f.force), 0.0])
             self.current[i] = new

@@ -143,9 +143,9 @@ class Scenario:
         always iterate (False is an error there).
 
     The dimension is the deck's (:attr:`space`). In a spatial model every placement needs a
-    ``lane`` of the deck that the vehicle (spatial fields given) fits in; moving forces, point
-    masses, ``ground_displacement``, ``damping`` and energy outputs are planar only
-    so far (the spatial compiler says so).
+    ``lane`` of the deck that the vehicle (spatial fields given) fits in; moving forces and point
+    masses act on the deck axis; ``ground_displacement`` is planar only so far (the spatial
+    compiler says so).
     """
 
     deck: DeckSpec

@@ -45,8 +45,7 @@ def newton_abs_tol_3d(scenario: Scenario) -> float:
 
 
 #: Scenario features the spatial model does not build yet: (field, is it given?)
-_PLANAR_ONLY = (("moving_forces", lambda sc: bool(sc.moving_forces)),
-                ("ground_displacement", lambda sc: sc.ground_displacement is not None))
+_PLANAR_ONLY = (("ground_displacement", lambda sc: sc.ground_displacement is not None),)
 
 
 def build(model) -> None:
@@ -75,6 +74,11 @@ def build(model) -> None:
     model._vehicles = _build_vehicles(model)
     model._contacts = _build_contacts(model, keys)
     _build_point_masses(model)
+    if scenario.moving_forces:  # vertical forces on the deck axis (engine/moving_force.py, as planar)
+        from ..moving_force import MovingForces
+
+        model._forces = MovingForces(mbs, deck=deck, forces=scenario.moving_forces, deck_length=d.length,
+                                     duration=scenario.duration, dt=scenario.dt, centred=True)
     mbs.Assemble()
     n = model.n_coordinates = mbs.systemData.ODE2Size()
     if model._contacts is not None:
@@ -139,11 +143,16 @@ def _build_contacts(model, keys):
 def static_place(model) -> None:
     if model._contacts is not None:
         model._contacts.place(model._mbs, 0.0)
+    if model._forces is not None:
+        model._forces.place(model._mbs, 0.0)
 
 
 def static_loaded(model) -> bool:
     sc = model.scenario
-    return sc.gravity > 0 and (sc.deck_self_weight or bool(sc.vehicles) or bool(sc.point_masses) or model._sub is not None)
+    fs = model._forces
+    forces_on = fs is not None and bool(np.any((fs.x >= 0.0) & (fs.x <= sc.deck.length)))
+    return forces_on or (sc.gravity > 0 and (sc.deck_self_weight or bool(sc.vehicles) or bool(sc.point_masses)
+                                             or model._sub is not None))
 
 
 def before_static(model) -> None:
@@ -170,7 +179,9 @@ def after_static(model) -> None:
 
 # --------------------------------------------------------------------------------------------- run
 def install_hooks(model, hooks) -> None:
-    """Tyre contacts (the substructure registered its own hooks when it was built)."""
+    """Moving forces and tyre contacts (the substructure registered its own hooks when it was built)."""
+    if model._forces is not None:
+        hooks.pre_step.append(lambda mbs_, t: model._forces.place(mbs_, t))
     cs = model._contacts
     if cs is None:
         return

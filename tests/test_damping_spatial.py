@@ -159,3 +159,18 @@ def test_spatial_traffic_keeps_the_bridge_alone_coefficients():
     assert loaded._damping.alpha == alone._damping.alpha and loaded._damping.beta == alone._damping.beta
     assert alone.modal_damping(1)["ratios"][0] == pytest.approx(0.03, rel=2e-3)
     assert loaded.modal_damping(1)["ratios"][0] != pytest.approx(0.03, rel=2e-3)
+
+
+def test_spatial_energy_balance_with_rayleigh_damping():
+    """Spatial reference viaduct (yielding hinges as designed) under JRA L2 horizontal x 1.5 in x and
+    z plus the vertical record, 3 s at 4 ms, 5 % Rayleigh: the balance closes with the dashpots
+    (item ``damping_rayleigh``) and beta K in the ANCFBeam section damping (the beams' damping
+    items). Measured: balance error 9.3e-5 of the input, damping 45 % of the input; tolerance 5e-4."""
+    from vbi_exudyn.records import default_record
+
+    gh, gv = default_record("horizontal").scaled(1.5), default_record("vertical")
+    r = vx.simulate(vx.Scenario(deck=rv3.deck(elements_per_span=6, pier_elements=4), duration=3.0, dt=4e-3,
+                                damping=vx.DampingSpec(ratio=0.05), outputs=vx.OutputSpec(energy=True),
+                                excitation=vx.Excitation.uniform(longitudinal=gh, transverse=gh, vertical=gv)))
+    assert r.meta["energy"]["max_error_over_max_input"] < 5e-4
+    assert r["energy/damping"][-1] > 0.3 * r["energy/input"][-1]

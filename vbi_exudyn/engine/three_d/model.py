@@ -45,9 +45,7 @@ def newton_abs_tol_3d(scenario: Scenario) -> float:
 
 
 #: Scenario features the spatial model does not build yet: (field, is it given?)
-_PLANAR_ONLY = (("moving_forces", lambda sc: bool(sc.moving_forces)), ("point_masses", lambda sc: bool(sc.point_masses)),
-                ("ground_displacement", lambda sc: sc.ground_displacement is not None),
-                ("damping", lambda sc: sc.damping is not None))
+_PLANAR_ONLY = (("ground_displacement", lambda sc: sc.ground_displacement is not None),)
 
 
 def build(model) -> None:
@@ -69,8 +67,18 @@ def build(model) -> None:
         model._sub = _build_substructure(model)
     else:
         model._supports = build_core_supports(mbs, d, deck, grounds, fixed, keys)
+    if scenario.damping is not None:  # Rayleigh dashpots (c = 0 until calibrated after the static stage)
+        from ..damping import add_rayleigh_dampers_spatial
+
+        model._rayleigh = add_rayleigh_dampers_spatial(mbs, d, deck, model._sub, grounds, keys, fixed)
     model._vehicles = _build_vehicles(model)
     model._contacts = _build_contacts(model, keys)
+    _build_point_masses(model)
+    if scenario.moving_forces:  # vertical forces on the deck axis (engine/moving_force.py, as planar)
+        from ..moving_force import MovingForces
+
+        model._forces = MovingForces(mbs, deck=deck, forces=scenario.moving_forces, deck_length=d.length,
+                                     duration=scenario.duration, dt=scenario.dt, centred=True)
     mbs.Assemble()
     n = model.n_coordinates = mbs.systemData.ODE2Size()
     if model._contacts is not None:
@@ -107,6 +115,20 @@ def _build_vehicles(model) -> list:
     return out
 
 
+def _build_point_masses(model) -> None:
+    """``Scenario.point_masses`` (vehicles as added mass, as planar): an ``ObjectMassPoint`` on the
+    deck node nearest to ``x`` (on the deck axis: the NodePointSlope23 position), with its weight
+    as a nodal force. Limits: no lateral offset (no roll inertia or torsional coupling of an
+    eccentric mass) and no rotary inertia of the mass."""
+    sc, mbs, deck = model.scenario, model._mbs, model._deck
+    for pm in sc.point_masses:
+        k = int(np.argmin(np.abs(deck.x_nodes - pm.x)))
+        mbs.AddObject(eii.ObjectMassPoint(nodeNumber=deck.nodes[k], mass=pm.mass, visualization=eii.VObjectMassPoint(show=False)))
+        if sc.gravity > 0:
+            mk = mbs.AddMarker(eii.MarkerNodePosition(nodeNumber=deck.nodes[k]))
+            mbs.AddLoad(eii.LoadForceVector(markerNumber=mk, loadVector=[0.0, -pm.mass * sc.gravity, 0.0]))
+
+
 def _build_contacts(model, keys):
     sc = model.scenario
     if not model._vehicles:
@@ -121,11 +143,16 @@ def _build_contacts(model, keys):
 def static_place(model) -> None:
     if model._contacts is not None:
         model._contacts.place(model._mbs, 0.0)
+    if model._forces is not None:
+        model._forces.place(model._mbs, 0.0)
 
 
 def static_loaded(model) -> bool:
     sc = model.scenario
-    return sc.gravity > 0 and (sc.deck_self_weight or bool(sc.vehicles) or model._sub is not None)
+    fs = model._forces
+    forces_on = fs is not None and bool(np.any((fs.x >= 0.0) & (fs.x <= sc.deck.length)))
+    return forces_on or (sc.gravity > 0 and (sc.deck_self_weight or bool(sc.vehicles) or bool(sc.point_masses)
+                                             or model._sub is not None))
 
 
 def before_static(model) -> None:
@@ -142,12 +169,19 @@ def static_wheel_forces(model, q) -> np.ndarray:
 
 
 def after_static(model) -> None:
-    pass
+    """Calibrate and set the Rayleigh damping of a DampingSpec (one procedure for both dimensions:
+    :func:`vbi_exudyn.engine.planar._rayleigh_damping`, on the bridge alone under traffic)."""
+    if model._rayleigh is not None:
+        from ..planar import _rayleigh_damping
+
+        _rayleigh_damping(model, model._rayleigh)
 
 
 # --------------------------------------------------------------------------------------------- run
 def install_hooks(model, hooks) -> None:
-    """Tyre contacts (the substructure registered its own hooks when it was built)."""
+    """Moving forces and tyre contacts (the substructure registered its own hooks when it was built)."""
+    if model._forces is not None:
+        hooks.pre_step.append(lambda mbs_, t: model._forces.place(mbs_, t))
     cs = model._contacts
     if cs is None:
         return
@@ -166,6 +200,8 @@ def energy_layout():
 
 def add_meta(model, t_arr, ch, units, meta) -> None:
     meta["static_wheel_loads"] = model.static_wheel_loads
+    if model._damping is not None:  # the Rayleigh calibration and achieved ratios (as planar)
+        meta["damping"], meta["modal_damping"] = dict(model._damping.info), dict(model._modal_damping)
     if model._sub is not None:
         meta.update(model._sub.meta())
     # the planar meta shapes (vbi_exudyn.schema; engine/result_meta.py, one implementation for both)

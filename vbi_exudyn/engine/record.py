@@ -274,9 +274,20 @@ def _spatial_supports(rec, model) -> None:
 
         rec.derived([f"bearing/{nm}/unseated" for nm in sup.names], ["1"] * len(sup.names), unseated)
     if model._sub is not None:
-        cu = model._sub.channel_units()
-        names = model._sub.channel_names()
-        rec.computed(names, [cu[k] for k in names], model._sub.channel_vector)
+        # per step only what needs the step's Python state (bearings, rigid pier tops); flexible pier
+        # tops are linear channels, the hinge channels come from the committed histories after the run
+        # (as the planar hinges, engine/planar.py ``_hinge_channels``)
+        sub = model._sub
+        cu = sub.channel_units()
+        for name, unit, src, idx, w in sub.linear_channels(n + 1):
+            rec.linear(name, unit, src, idx, w)
+        names = sub.step_channel_names()
+        if names:
+            rec.computed(names, [cu[k] for k in names], sub.step_channel_vector)
+        hn = sub.hinge_channel_names()
+        if hn:
+            tol = 1e-9 * float(sc.dt)
+            rec.derived(hn, [cu[k] for k in hn], lambda ch: sub.hinge_channels(rec.time[:rec.count], tol))
         if model._sub.bearings:
             _bearing_energy_channels(model, rec, model._sub.bearing_names, model._sub.bearing_springs())
 

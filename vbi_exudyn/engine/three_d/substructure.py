@@ -264,6 +264,7 @@ class BuiltSubstructure3D:
         self._t_unseated = np.full(n, np.inf)  # first time past the seat [s]
         self._max_slip = np.zeros(len(fr))
         self._names = None
+        self._step_names = None
         self._static_forces = None  # (shear, normal) of the static stage, see after_static
         self._seat = np.array([[b.site.support.seat_length or np.inf, b.site.support.seat_width or np.inf]
                                for b in bearings]).reshape(-1, 2)
@@ -321,6 +322,73 @@ class BuiltSubstructure3D:
         if self._names is None:
             self._names = self.channel_names()
         return np.array([d[k] for k in self._names])
+
+    # ---------------------------------------------- recorder split (issue 12: the planar recorder's cost)
+    def hinge_channel_names(self) -> List[str]:
+        """The hinge channels (``pier/<p>/hinge*/...``), derived after the run from the histories committed
+        once per converged step (:meth:`hinge_channels`), as the planar ones (engine/planar.py)."""
+        return [k for k in self.channel_units() if "/hinge" in k]
+
+    def linear_channels(self, n_ext: int) -> list:
+        """(name, unit, source, indices, weights) of the channels linear in the state: the top of a
+        flexible pier (the column's top node coordinates 0..2, minus its ground node's for ``*_rel``;
+        ``n_ext - 1`` indexes the appended zero of a fixed ground). Needs an assembled system."""
+        self._ensure_bound(self._mbs)
+        out = []
+        for p in self.piers:
+            if p.top_node < 0:
+                continue
+            k, t = f"pier/{p.name}/top", [int(i) for i in p.top_ltg]
+            g = [int(i) for i in p.ground_ltg[:3]] if p.ground_ltg is not None else [n_ext - 1] * 3
+            out += [(f"{k}/ux", "m", "q", [t[0]], [1.0]), (f"{k}/uy", "m", "q", [t[1]], [1.0]),
+                    (f"{k}/uz", "m", "q", [t[2]], [1.0]),
+                    (f"{k}/ux_rel", "m", "q", [t[0], g[0]], [1.0, -1.0]),
+                    (f"{k}/uz_rel", "m", "q", [t[2], g[2]], [1.0, -1.0]),
+                    (f"{k}/ax", "m/s2", "a", [t[0]], [1.0]), (f"{k}/az", "m/s2", "a", [t[2]], [1.0])]
+        return out
+
+    def step_channel_names(self) -> List[str]:
+        """The channels that need the Python state of each step (:meth:`step_channel_vector`): the
+        bearings and the tops of rigid piers (a point of a rotating body: nonlinear in the state)."""
+        skip = set(self.hinge_channel_names()) | {c[0] for c in self.linear_channels(0)}
+        return [k for k in self.channel_units() if k not in skip]
+
+    def step_channel_vector(self, q=None, v=None, a=None) -> np.ndarray:
+        """The values of :meth:`step_channel_names` at the current (converged) state (a computed
+        recorder row): the subset of :meth:`channels_at_step` without the hinge and linear channels."""
+        if self._step_names is None:
+            self._step_names = self.step_channel_names()
+        d = self.channels_at_step(q, v, a, hinges=False, flexible_tops=False)
+        return np.array([d[k] for k in self._step_names])
+
+    def hinge_channels(self, t, tol: float = 0.0) -> List[np.ndarray]:
+        """The :meth:`hinge_channel_names` histories on the time grid ``t`` from the committed
+        histories (one sample per converged step; the sample at or after ``t - tol``, as the planar
+        ``_hinge_channels``): the values :meth:`channels_at_step` gives after each step's commit."""
+        t = np.asarray(t, dtype=float)
+        hs = self.hinges
+        hist = hs._history() if hs is not None and hs._t else None
+        at = {}
+        for p in self.piers:
+            if p.biaxial is not None:
+                b = p.biaxial
+                idx = np.clip(np.searchsorted(np.asarray(b._t), t - tol), 0, len(b._t) - 1)
+                h = b.history()[idx]  # (nt, 4, 2): columns about x, about z
+                for c, d in ((1, "hinge"), (0, "hinge_transverse")):
+                    at[(p.name, d)] = h[:, :, c]
+                continue
+            if hist is None:
+                continue
+            idx = np.clip(np.searchsorted(hs.time, t - tol), 0, len(hs._t) - 1)
+            sg = np.array([p.hinge_sign, p.hinge_sign, p.hinge_sign, 1.0])  # energy has no sign
+            for d, hn in p.hinge_names.items():
+                at[(p.name, d)] = hist[idx][:, :, hs.index(hn)] * sg
+        out = []
+        qty = {"rotation": 0, "moment": 1, "plastic_rotation": 2, "dissipated_energy": 3}
+        for k in self.hinge_channel_names():
+            _, pn, d, q = k.split("/")
+            out.append(np.ascontiguousarray(at[(pn, d)][:, qty[q]]))
+        return out
 
     @staticmethod
     def _hinge_dirs(p: _Pier) -> List[str]:
@@ -493,19 +561,22 @@ class BuiltSubstructure3D:
         return items
 
     # ------------------------------------------------------------------ channels
-    def channels_at_step(self, q=None, v=None, a=None) -> Dict[str, float]:
+    def channels_at_step(self, q=None, v=None, a=None, hinges: bool = True, flexible_tops: bool = True) -> Dict[str, float]:
         """All pier, hinge and bearing channels of the current (converged) state.
 
         ``q, v, a`` are accepted for the recorder interface; the values are read
-        from the system's current state, which is the one they describe.
+        from the system's current state, which is the one they describe. ``hinges=False`` /
+        ``flexible_tops=False`` leave out the hinge channels / the tops of flexible piers (the
+        recorder derives them after the run / records them as linear channels).
         """
         mbs = self._mbs
         self._ensure_bound(mbs)
         out: Dict[str, float] = {}
-        qs = np.asarray(mbs.systemData.GetODE2Coordinates())
+        tops = [p for p in self.piers if flexible_tops or p.top_node < 0]
+        qs = np.asarray(mbs.systemData.GetODE2Coordinates()) if tops else None
         acs = None
-        latest = self.hinges.latest() if self.hinges is not None and self.piers else None  # once per step
-        for p in self.piers:
+        latest = self.hinges.latest() if hinges and self.hinges is not None and self.piers else None  # once per step
+        for p in tops:
             k = f"pier/{p.name}/top"
             if p.top_node >= 0:
                 if acs is None:
@@ -518,6 +589,7 @@ class BuiltSubstructure3D:
             out[f"{k}/ux"], out[f"{k}/uy"], out[f"{k}/uz"] = float(u[0]), float(u[1]), float(u[2])
             out[f"{k}/ux_rel"], out[f"{k}/uz_rel"] = float(u[0] - ug[0]), float(u[2] - ug[2])
             out[f"{k}/ax"], out[f"{k}/az"] = float(acc[0]), float(acc[2])
+        for p in (self.piers if hinges else ()):
             for d, (th, m, tp, e) in self._hinge_now(p, latest).items():
                 hk = f"pier/{p.name}/{d}"
                 out[f"{hk}/rotation"], out[f"{hk}/moment"] = th, m

@@ -248,6 +248,10 @@ class BuiltSubstructure3D:
         self.bearings = bearings
         self.hinges = hinges
         self._bound = False
+        # bearings whose force reads the relative velocity (:meth:`_forces`): an elastomeric shear damper
+        # or a vertical spring-damper; the connector Velocity output is read for these only
+        self._v_rows = [i for i, b in enumerate(bearings)
+                        if b.site.support.kind == "elastomeric" or not b.axes[1]]
         fr = [b for b in bearings if b.site.support.kind == "friction"]
         self._friction = fr
         self._fr_rows = np.array([bearings.index(b) for b in fr], dtype=int)
@@ -427,8 +431,11 @@ class BuiltSubstructure3D:
         d = np.array([mbs.GetObjectOutput(b.spring, _OV.Displacement) for b in self.bearings], dtype=float)
         if not velocity:
             return d.reshape(-1, 3), None
-        v = np.array([mbs.GetObjectOutput(b.spring, _OV.Velocity) for b in self.bearings], dtype=float)
-        return d.reshape(-1, 3), v.reshape(-1, 3)
+        # only the velocities :meth:`_forces` reads (elastomeric shear, vertical spring); the others stay 0
+        v = np.zeros((len(self.bearings), 3))
+        for i in self._v_rows:
+            v[i] = mbs.GetObjectOutput(self.bearings[i].spring, _OV.Velocity)
+        return d.reshape(-1, 3), v
 
     def _forces(self, mbs, rel=None, static=False):
         """(shear (n, 2) x/z, normal (n,)) in the channel conventions, from the current state.

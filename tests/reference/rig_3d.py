@@ -37,6 +37,7 @@ class RigResult:
     meta: dict
     frequencies: Optional[np.ndarray] = None
     top_modes: Optional[np.ndarray] = None  # (n_modes, 3) cap motion of the first pier per mode
+    substructure: object = None  # the BuiltSubstructure3D after the run (its committed histories)
 
 
 def _rig_system(piers, bearings, gravity, deck_level, hinge_user_function="python"):
@@ -148,7 +149,8 @@ def run_test_rig(*, piers: Mapping[str, Tuple[PierSpec, float]], bearings: Seque
     mbs.SolveDynamic(s)
     names = list(rec[0].keys())
     channels = {k: np.array([r[k] for r in rec]) for k in names}
-    return RigResult(time=np.array(rec_t), channels=channels, meta=sub.meta(), frequencies=freqs, top_modes=top_modes)
+    return RigResult(time=np.array(rec_t), channels=channels, meta=sub.meta(), frequencies=freqs, top_modes=top_modes,
+                     substructure=sub)
 
 
 def _rigid_top_modes(V, p) -> np.ndarray:

@@ -248,6 +248,7 @@ class BuiltSubstructure3D:
         self.bearings = bearings
         self.hinges = hinges
         self._bound = False
+        self._d_cache = None  # (coordinates, connector displacements) of the last read state, see _rel
         # bearings whose force reads the relative velocity (:meth:`_forces`): an elastomeric shear damper
         # or a vertical spring-damper; the connector Velocity output is read for these only
         self._v_rows = [i for i, b in enumerate(bearings)
@@ -428,7 +429,14 @@ class BuiltSubstructure3D:
     # ------------------------------------------------------------------ forces
     def _rel(self, mbs, velocity: bool = True):
         """Relative displacement and velocity (deck minus support point), (n, 3) each."""
-        d = np.array([mbs.GetObjectOutput(b.spring, _OV.Displacement) for b in self.bearings], dtype=float)
+        q = np.asarray(mbs.systemData.GetODE2Coordinates())
+        c = self._d_cache
+        if c is not None and np.array_equal(c[0], q):
+            d = c[1]  # the connector displacements depend on the positions only: read once per state
+        else:
+            d = np.array([mbs.GetObjectOutput(b.spring, _OV.Displacement) for b in self.bearings], dtype=float)
+            d.setflags(write=False)  # shared by the callers of this state
+            self._d_cache = (q, d)
         if not velocity:
             return d.reshape(-1, 3), None
         # only the velocities :meth:`_forces` reads (elastomeric shear, vertical spring); the others stay 0

@@ -46,7 +46,11 @@ after it, :meth:`BuiltSubstructure3D.bind`; after a static gravity stage,
 static stage (``SolveStatic`` calls PreStep/PostStep too, which would commit
 hinge and friction states at the static load steps); record with
 ``channels_at_step``/``channel_vector`` from a PostStep hook appended after the
-builder's (tests/reference/rig_3d.py does exactly this for small test systems).
+builder's (tests/reference/rig_3d.py does exactly this for small test systems). The model's recorder
+(engine/record.py) splits them as the planar one: :meth:`~BuiltSubstructure3D.linear_channels` (flexible
+pier tops) are rows of the recorder's state maps, :meth:`~BuiltSubstructure3D.hinge_channels` come from
+the histories committed once per converged step after the run, and only
+:meth:`~BuiltSubstructure3D.step_channel_vector` (bearings, rigid pier tops) is evaluated per step.
 """
 from __future__ import annotations
 

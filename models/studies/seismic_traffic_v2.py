@@ -54,7 +54,7 @@ from vbi_exudyn.seismic_traffic import use_models_dir
 
 use_models_dir(Path(__file__).resolve().parents[1])
 
-from vbi_exudyn.seismic_traffic import comparison, energy, families as F, intensity as I  # noqa: E402
+from vbi_exudyn.seismic_traffic import comparison, energy, families as F, histories, intensity as I  # noqa: E402
 
 PARAMETERS = {"suite": "p695_far_field", "limit": 0, "families": "bridge_alone,added_mass,parked,sweep_parked,"
               "sweep_added_mass,moving_held", "fractions": "0,0.05,0.1,0.2,0.3", "seeds": 3, "levels": "1",
@@ -177,12 +177,7 @@ def run_one(args):
              incidence_deg=cfg.incidence_deg)
     run_dir.mkdir(parents=True, exist_ok=True)
     if res is not None and keep_history:
-        every = max(1, int(round(0.01 / sc.dt)))
-        arrs = {"time": res.time[::every]}
-        for pat in HISTORY_CHANNELS:
-            for n in res.names(pat):
-                arrs[n] = res[n][::every]
-        np.savez_compressed(run_dir / f"{_stem(job)}.npz", **{k.replace("/", "|"): v for k, v in arrs.items()})
+        histories.save(res, run_dir / f"{_stem(job)}.npz", HISTORY_CHANNELS, dt=sc.dt)
     js.write_text(json.dumps(m, default=float, indent=1))
     return m
 

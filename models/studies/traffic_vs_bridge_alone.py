@@ -42,7 +42,7 @@ from vbi_exudyn.seismic_traffic import use_models_dir
 use_models_dir(Path(__file__).resolve().parents[1])
 
 from vbi_exudyn.seismic_traffic import cases as C  # noqa: E402
-from vbi_exudyn.seismic_traffic import comparison, modal, report  # noqa: E402
+from vbi_exudyn.seismic_traffic import comparison, histories, modal, report  # noqa: E402
 
 PARAMETERS = {"case": "moving", "suites": "shared", "limit": 0, "cases": ",".join(C.CASES), "duration": 20.0,
               "dt": 2.0e-3, "elements_per_span": 10, "layout": "fixed_movable", "traffic_seed": 1, "lanes": 2,
@@ -109,22 +109,13 @@ def _run_one(args):
     m.update(record=params["record"], case=params["case"], wall_time_s=time.perf_counter() - t0)
     run_dir.mkdir(parents=True, exist_ok=True)
     if res is not None:
-        every = max(1, int(round(0.01 / sc.dt)))
-        arrs = {"time": res.time[::every]}
-        for pat in HISTORY_CHANNELS:
-            for n in res.names(pat):
-                arrs[n] = res[n][::every]
-        np.savez_compressed(run_dir / f"{stem}.npz", **{k.replace("/", "|"): v for k, v in arrs.items()})
+        histories.save(res, run_dir / f"{stem}.npz", HISTORY_CHANNELS, dt=sc.dt)
     js.write_text(json.dumps(m, default=float, indent=1))
     return m
 
 
 def _load_history(out_dir, record, case):
-    p = Path(out_dir) / "runs" / f"{record}__{case}.npz"
-    if not p.is_file():
-        return None
-    z = np.load(p)
-    return {k.replace("|", "/"): z[k] for k in z.files}
+    return histories.load(Path(out_dir) / "runs" / f"{record}__{case}.npz")
 
 
 def run_study(out_dir, *, executor="local", workers=None, scheduler=None, resume=False, quick=False, **overrides):

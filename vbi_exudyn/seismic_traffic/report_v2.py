@@ -16,6 +16,7 @@ import numpy as np
 from . import claims as CL
 from . import energy as E
 from . import families as F
+from . import histories
 from . import intensity as I
 from . import statistics as S
 from .report import _plt, _save, md_table, modal_figures, modal_section, validity_section
@@ -225,10 +226,9 @@ def history_figures(df, out, recs) -> list:
     for sr in recs[:2]:
         hist = {}
         for c in ("bridge_alone", "added_mass", "parked", "moving_held"):
-            p = Path(out) / "runs" / f"{sr.name}@x1__{c}__s1.npz"
-            if p.is_file():
-                z = np.load(p)
-                hist[c] = {k.replace("|", "/"): z[k] for k in z.files}
+            h = histories.load(Path(out) / "runs" / f"{sr.name}@x1__{c}__s1.npz")
+            if h is not None:
+                hist[c] = h
         if hist:
             files += hf(hist, Path(out), sr.name)
     return files
@@ -463,10 +463,9 @@ def spatial_history_figures(out, recs) -> list:
     for sr in recs[:2]:
         hist = {}
         for c in ("bridge_alone", "added_mass", "parked", "moving_held"):
-            p = Path(out) / "runs" / f"{sr.name}@x1__{c}__s1.npz"
-            if p.is_file():
-                z = np.load(p)
-                hist[c] = {k.replace("|", "/"): z[k] for k in z.files}
+            h = histories.load(Path(out) / "runs" / f"{sr.name}@x1__{c}__s1.npz")
+            if h is not None:
+                hist[c] = h
         if not hist:
             continue
         keys = sorted({k for h in hist.values() for k in h if k.endswith("/top/uz_rel") or k.endswith("/torsion")})

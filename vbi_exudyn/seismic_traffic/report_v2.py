@@ -49,6 +49,17 @@ PLANAR_SPATIAL_METRICS = ("pier_top_ux_P1", "drift_P1", "displacement_ductility_
 COLORS = {"bridge_alone": "k", "added_mass": "tab:blue", "parked": "tab:orange", "moving_held": "tab:green"}
 
 
+
+def _energy_sweep_ida(er, sw_rows, ida_txt) -> list:
+    """The energy-partition, mass-sweep and IDA sections (the same in the planar and spatial reports)."""
+    return ["## Energy partition", "",
+            "Share of the input energy at the end of the run, mean over the runs of each case (`seismic_traffic.energy`). "
+            "`closure_max` = max |balance error| / max |input| over the run; the check is ≤ 2 %.", "",
+            md_table(er, ["case", "runs", "input_MJ"] + list(E.TERMS) + ["closure_max"]), "",
+            "## Traffic-mass sweep", "",
+            (md_table(sw_rows, list(dict.fromkeys(k for r in sw_rows for k in r))) if sw_rows else "(not run)"), "",
+            "## IDA and fragility", "", *ida_txt]
+
 def _rows(df):
     return df.to_dict("records")
 
@@ -427,13 +438,7 @@ def write(out, *, df, params, recs, cases, bench, cfg, modal=None) -> Path:
            "and the two-sided paired Wilcoxon signed-rank p (`vbi_exudyn.seismic_traffic.statistics`).", "",
            S.statistics_markdown(stats), "",
            "Significant effects (Wilcoxon p < 0.05): " + ("; ".join(S.significant_effects(stats)) or "none") + ".", "",
-           "## Energy partition", "",
-           "Share of the input energy at the end of the run, mean over the runs of each case (`seismic_traffic.energy`). "
-           "`closure_max` = max |balance error| / max |input| over the run; the check is ≤ 2 %.", "",
-           md_table(er, ["case", "runs", "input_MJ"] + list(E.TERMS) + ["closure_max"]), "",
-           "## Traffic-mass sweep", "",
-           (md_table(sw_rows, list(dict.fromkeys(k for r in sw_rows for k in r))) if sw_rows else "(not run)"), "",
-           "## IDA and fragility", "", *ida_txt,
+           *_energy_sweep_ida(er, sw_rows, ida_txt),
            f"The modes below are linearised with the {MODAL_STATE}: during strong shaking the movable bearings "
            "slide and the fixed pier P1 carries the deck (T1 = 0.546 s, where the suites are scaled). With the "
            "bearings stuck (the initial stiffness) T1 would be 0.19 s.", "",
@@ -603,13 +608,7 @@ def write_spatial(out, *, df, params, recs, cases, bench, cfg) -> Path:
             "transverse shaking, the lane eccentricity or the vehicles' roll change it.") if ps else
            "(no planar comparator runs: `--compare-planar 0`)", "",
            (md_table(ps, ["case", "metric", "spatial", "planar", "spatial / planar"]) if ps else ""), "",
-           "## Energy partition", "",
-           "Share of the input energy at the end of the run, mean over the runs of each case; `closure_max` = max "
-           "|balance error| / max |input| (check ≤ 2 %).", "",
-           md_table(er, ["case", "runs", "input_MJ"] + list(E.TERMS) + ["closure_max"]), "",
-           "## Traffic-mass sweep", "",
-           (md_table(sw_rows, list(dict.fromkeys(k for r in sw_rows for k in r))) if sw_rows else "(not run)"), "",
-           "## IDA and fragility", "", *ida_txt,
+           *_energy_sweep_ida(er, sw_rows, ida_txt),
            "## Spatial modes", "",
            "Initial-stiffness modes (friction bearings stuck) of the spatial bridge alone and with the parked traffic "
            "(seed 1); kinds from the engine's modal energy shares.", "",
